@@ -1,0 +1,88 @@
+//! `tvl check`.
+
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+use tvl_parser::render;
+
+use crate::files;
+
+#[derive(Args, Debug)]
+pub struct CheckArgs {
+    /// The .tvl files to check.
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<PathBuf>,
+    /// Output format: `human` (rendered diagnostics on stderr) or `json` (on stdout).
+    #[arg(long, value_enum, default_value_t = Format::Human)]
+    pub format: Format,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum Format {
+    Human,
+    Json,
+}
+
+pub fn run(args: &CheckArgs, env: &crate::Env) -> u8 {
+    let mut io_error = false;
+    let mut any_error = false;
+    let mut json = Vec::new();
+    for path in &args.files {
+        let src = match env.load(path) {
+            Ok(s) => s,
+            Err(msg) => {
+                eprintln!("tvl: {msg}");
+                io_error = true;
+                continue;
+            }
+        };
+        let diags = &src.checked.diagnostics;
+        any_error |= src.checked.has_errors();
+        match args.format {
+            Format::Json => json.extend(diags.iter().map(|d| render::json(d, &src.name, &src.text))),
+            Format::Human => {
+                files::report(&src, diags);
+                let errors = diags.iter().filter(|d| d.is_error()).count();
+                let warnings = diags.len() - errors;
+                if errors == 0 {
+                    let model = src.checked.model.as_ref();
+                    let tracks = model.map_or(0, |m| m.tracks.len());
+                    let cmps = model.map_or(0, |m| m.comparisons.len());
+                    println!(
+                        "{}: ok — {tracks} track{}, {cmps} comparison{}{}",
+                        src.name,
+                        plural(tracks),
+                        plural(cmps),
+                        if warnings > 0 { format!(", {warnings} warning{}", plural(warnings)) } else { String::new() }
+                    );
+                } else {
+                    eprintln!(
+                        "{}: {errors} error{}{}",
+                        src.name,
+                        plural(errors),
+                        if warnings > 0 { format!(", {warnings} warning{}", plural(warnings)) } else { String::new() }
+                    );
+                }
+            }
+        }
+    }
+    if args.format == Format::Json {
+        let out = serde_json::json!({ "diagnostics": json });
+        println!("{}", serde_json::to_string_pretty(&out).expect("diagnostics serialise"));
+    }
+    if io_error {
+        2
+    } else if any_error {
+        1
+    } else {
+        0
+    }
+}
+
+fn plural(n: usize) -> &'static str {
+    if n == 1 {
+        ""
+    } else {
+        "s"
+    }
+}

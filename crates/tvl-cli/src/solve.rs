@@ -1,0 +1,356 @@
+//! `tvl solve`: check, solve every track and comparison, and write a table,
+//! CSV or JSON (SPEC §3).
+
+use std::io::{self, Write};
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+use serde::Serialize;
+use tvl_parser::{Code, Diagnostic};
+use tvl_solver::{Complex64, ModelSolution, SolveError, TrackSolution};
+
+use crate::files::{self, Source};
+use crate::output;
+
+#[derive(Args, Debug)]
+pub struct SolveArgs {
+    /// The .tvl file to solve.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// `table`: a readable summary (band levels per track, band IL per
+    /// comparison); `csv` and `json`: everything, for tools.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Write to this file (atomically: the old file or the new one, never half)
+    /// instead of standard output.
+    #[arg(long, short, value_name = "PATH")]
+    pub output: Option<PathBuf>,
+    /// The node quantity in CSV columns: displacement (m), velocity (m/s) or
+    /// acceleration (m/s²).
+    #[arg(long, value_enum, default_value_t = Quantity::Disp)]
+    pub quantity: Quantity,
+    /// CSV of third-octave band values instead of one row per frequency.
+    #[arg(long)]
+    pub bands: bool,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum Format {
+    Table,
+    Csv,
+    Json,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum Quantity {
+    Disp,
+    Vel,
+    Acc,
+}
+
+pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
+    let src = match env.load(&args.file) {
+        Ok(s) => s,
+        Err(msg) => {
+            eprintln!("tvl: {msg}");
+            return 2;
+        }
+    };
+    files::report(&src, &src.checked.diagnostics);
+    let Some(model) = src.checked.model.as_ref() else {
+        let n = src.checked.diagnostics.iter().filter(|d| d.is_error()).count();
+        if n > 0 {
+            eprintln!("{}: {n} error{}; nothing solved", src.name, if n == 1 { "" } else { "s" });
+        }
+        return 1;
+    };
+    let solution = match tvl_solver::solve_model(model) {
+        Ok(s) => s,
+        Err(e) => {
+            let d = solve_diagnostic(&src, &e);
+            files::report(&src, std::slice::from_ref(&d));
+            return 1;
+        }
+    };
+    let result = output::emit(args.output.as_deref(), |w| match args.format {
+        Format::Table => write_table(w, &src, &solution),
+        Format::Json => write_json(w, &solution),
+        Format::Csv if args.bands => write_csv_bands(w, &solution),
+        Format::Csv => write_csv(w, &solution, args.quantity),
+    });
+    match result {
+        Ok(()) => 0,
+        Err(msg) => {
+            eprintln!("tvl: {msg}");
+            2
+        }
+    }
+}
+
+/// A solve error as a diagnostic on the statement it names.
+pub fn solve_diagnostic(src: &Source, e: &SolveError) -> Diagnostic {
+    let span = e.source().map(|id| src.checked.span_of(id)).unwrap_or_default();
+    match e {
+        SolveError::Singular { track, frequency_hz, .. } => Diagnostic::new(
+            Code::Singular,
+            span,
+            format!("the dynamic stiffness of track `{track}` is singular at {} Hz", fmt_hz(*frequency_hz)),
+        )
+        .with_label("singular here")
+        .with_help("an undamped resonance falls exactly on a grid frequency: add damping (`damp=…`) or move the grid"),
+        SolveError::Plugin { plugin, kind, frequency_hz, message, .. } => Diagnostic::new(
+            Code::Plugin,
+            span,
+            format!("plugin `{plugin}`, kind `{kind}`, failed at {} Hz: {message}", fmt_hz(*frequency_hz)),
+        )
+        .with_label("this component")
+        .with_help("the plugin's result was rejected; nothing was written"),
+        SolveError::EmptyBand { .. } | SolveError::GridMismatch { .. } => {
+            Diagnostic::new(Code::Frequency, span, e.to_string())
+        }
+        _ => Diagnostic::new(Code::Structure, span, e.to_string()),
+    }
+}
+
+fn fmt_hz(f: f64) -> String {
+    let s = format!("{f:.6}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+// ---------------------------------------------------------------------------
+// Table
+
+fn write_table(w: &mut dyn Write, src: &Source, sol: &ModelSolution) -> io::Result<()> {
+    writeln!(w, "{}", src.name)?;
+    for t in &sol.tracks {
+        let f = &t.frequency_hz;
+        writeln!(w)?;
+        writeln!(
+            w,
+            "track {} — {} nodes, {} frequencies {}–{} Hz, footprint {:.3} m²",
+            t.name,
+            t.nodes.len(),
+            f.len(),
+            fmt_hz(f[0]),
+            fmt_hz(f[f.len() - 1]),
+            t.footprint_area_m2
+        )?;
+        writeln!(w, "  {:>8}  {:>12}  {:>12}", "band Hz", "L_v dB", "L_F dB")?;
+        writeln!(w, "  {:>8}  {:>12}  {:>12}", "", "re 1e-9 m/s", "re 1 N")?;
+        for (i, nom) in t.bands.layout.nominal_hz.iter().enumerate() {
+            writeln!(
+                w,
+                "  {:>8}  {:>12.2}  {:>12.2}",
+                fmt_hz(*nom),
+                t.bands.floor_velocity_db[i],
+                t.bands.floor_force_db[i]
+            )?;
+        }
+    }
+    for c in &sol.comparisons {
+        let (t, r) = (&sol.tracks[c.track].name, &sol.tracks[c.reference].name);
+        writeln!(w)?;
+        writeln!(w, "insertion loss of {t} against {r} (positive: {t} transmits less)")?;
+        writeln!(w, "  {:>8}  {:>10}  {:>10}", "band Hz", "IL_F dB", "IL_a dB")?;
+        for (i, nom) in c.bands.layout.nominal_hz.iter().enumerate() {
+            writeln!(
+                w,
+                "  {:>8}  {:>10.2}  {:>10.2}",
+                fmt_hz(*nom),
+                c.bands.il_force_db[i],
+                c.bands.il_acceleration_db[i]
+            )?;
+        }
+    }
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------
+// JSON (SPEC §3)
+
+/// A complex number as `[re, im]`.
+struct C(Complex64);
+
+impl Serialize for C {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        [self.0.re, self.0.im].serialize(s)
+    }
+}
+
+fn cs(v: &[Complex64]) -> Vec<C> {
+    v.iter().copied().map(C).collect()
+}
+
+#[derive(Serialize)]
+struct JsonModel<'a> {
+    schema_version: u32,
+    tracks: Vec<JsonTrack<'a>>,
+    comparisons: Vec<JsonComparison<'a>>,
+}
+
+#[derive(Serialize)]
+struct JsonTrack<'a> {
+    name: &'a str,
+    frequency_hz: &'a [f64],
+    footprint_area_m2: f64,
+    nodes: Vec<JsonNode<'a>>,
+    floor: JsonFloor,
+    bands: JsonTrackBands<'a>,
+}
+
+#[derive(Serialize)]
+struct JsonNode<'a> {
+    name: &'a str,
+    depth_m: Option<f64>,
+    area_m2: Option<f64>,
+    displacement_m: Vec<C>,
+}
+
+#[derive(Serialize)]
+struct JsonFloor {
+    force_n: Vec<C>,
+    velocity_m_s: Vec<C>,
+    acceleration_m_s2: Vec<C>,
+}
+
+#[derive(Serialize)]
+struct JsonTrackBands<'a> {
+    nominal_hz: &'a [f64],
+    floor_velocity_db: &'a [f64],
+    floor_force_db: &'a [f64],
+}
+
+#[derive(Serialize)]
+struct JsonComparison<'a> {
+    track: &'a str,
+    reference: &'a str,
+    il_force_db: &'a [f64],
+    il_acceleration_db: &'a [f64],
+    bands: JsonComparisonBands<'a>,
+}
+
+#[derive(Serialize)]
+struct JsonComparisonBands<'a> {
+    nominal_hz: &'a [f64],
+    il_force_db: &'a [f64],
+    il_acceleration_db: &'a [f64],
+}
+
+fn json_track(t: &TrackSolution) -> JsonTrack<'_> {
+    JsonTrack {
+        name: &t.name,
+        frequency_hz: &t.frequency_hz,
+        footprint_area_m2: t.footprint_area_m2,
+        nodes: t
+            .nodes
+            .iter()
+            .map(|n| JsonNode { name: &n.name, depth_m: n.depth_m, area_m2: n.area_m2, displacement_m: cs(&n.displacement) })
+            .collect(),
+        floor: JsonFloor {
+            force_n: cs(&t.floor.force),
+            velocity_m_s: cs(&t.floor.velocity),
+            acceleration_m_s2: cs(&t.floor.acceleration),
+        },
+        bands: JsonTrackBands {
+            nominal_hz: &t.bands.layout.nominal_hz,
+            floor_velocity_db: &t.bands.floor_velocity_db,
+            floor_force_db: &t.bands.floor_force_db,
+        },
+    }
+}
+
+fn json_model(sol: &ModelSolution) -> JsonModel<'_> {
+    JsonModel {
+        schema_version: 1,
+        tracks: sol.tracks.iter().map(json_track).collect(),
+        comparisons: sol
+            .comparisons
+            .iter()
+            .map(|c| JsonComparison {
+                track: &sol.tracks[c.track].name,
+                reference: &sol.tracks[c.reference].name,
+                il_force_db: &c.il_force_db,
+                il_acceleration_db: &c.il_acceleration_db,
+                bands: JsonComparisonBands {
+                    nominal_hz: &c.bands.layout.nominal_hz,
+                    il_force_db: &c.bands.il_force_db,
+                    il_acceleration_db: &c.bands.il_acceleration_db,
+                },
+            })
+            .collect(),
+    }
+}
+
+fn write_json(w: &mut dyn Write, sol: &ModelSolution) -> io::Result<()> {
+    serde_json::to_writer(&mut *w, &json_model(sol)).map_err(io::Error::other)?;
+    writeln!(w)
+}
+
+// ---------------------------------------------------------------------------
+// CSV
+
+fn write_csv(w: &mut dyn Write, sol: &ModelSolution, q: Quantity) -> io::Result<()> {
+    let unit = match q {
+        Quantity::Disp => "displacement_m",
+        Quantity::Vel => "velocity_m_s",
+        Quantity::Acc => "acceleration_m_s2",
+    };
+    for (ti, t) in sol.tracks.iter().enumerate() {
+        if ti > 0 {
+            writeln!(w)?;
+        }
+        writeln!(w, "# track {}: node {unit}, floor force N and velocity m/s", t.name)?;
+        write!(w, "frequency_hz")?;
+        for n in &t.nodes {
+            write!(w, ",{0}_re,{0}_im", n.name)?;
+        }
+        writeln!(w, ",floor_force_re,floor_force_im,floor_velocity_re,floor_velocity_im")?;
+        for (i, &f) in t.frequency_hz.iter().enumerate() {
+            let omega = 2.0 * std::f64::consts::PI * f;
+            let factor = match q {
+                Quantity::Disp => Complex64::new(1.0, 0.0),
+                Quantity::Vel => Complex64::new(0.0, omega),
+                Quantity::Acc => Complex64::new(-omega * omega, 0.0),
+            };
+            write!(w, "{f}")?;
+            for n in &t.nodes {
+                let x = n.displacement[i] * factor;
+                write!(w, ",{:e},{:e}", x.re, x.im)?;
+            }
+            let (fo, v) = (t.floor.force[i], t.floor.velocity[i]);
+            writeln!(w, ",{:e},{:e},{:e},{:e}", fo.re, fo.im, v.re, v.im)?;
+        }
+    }
+    for c in &sol.comparisons {
+        let t = &sol.tracks[c.track];
+        writeln!(w)?;
+        writeln!(w, "# comparison {} against {}", t.name, sol.tracks[c.reference].name)?;
+        writeln!(w, "frequency_hz,il_force_db,il_acceleration_db")?;
+        for (i, f) in t.frequency_hz.iter().enumerate() {
+            writeln!(w, "{f},{},{}", c.il_force_db[i], c.il_acceleration_db[i])?;
+        }
+    }
+    Ok(())
+}
+
+fn write_csv_bands(w: &mut dyn Write, sol: &ModelSolution) -> io::Result<()> {
+    for (ti, t) in sol.tracks.iter().enumerate() {
+        if ti > 0 {
+            writeln!(w)?;
+        }
+        writeln!(w, "# track {}: third-octave band levels", t.name)?;
+        writeln!(w, "nominal_hz,floor_velocity_db,floor_force_db")?;
+        for (i, nom) in t.bands.layout.nominal_hz.iter().enumerate() {
+            writeln!(w, "{nom},{},{}", t.bands.floor_velocity_db[i], t.bands.floor_force_db[i])?;
+        }
+    }
+    for c in &sol.comparisons {
+        writeln!(w)?;
+        writeln!(w, "# comparison {} against {}", sol.tracks[c.track].name, sol.tracks[c.reference].name)?;
+        writeln!(w, "nominal_hz,il_force_db,il_acceleration_db")?;
+        for (i, nom) in c.bands.layout.nominal_hz.iter().enumerate() {
+            writeln!(w, "{nom},{},{}", c.bands.il_force_db[i], c.bands.il_acceleration_db[i])?;
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,1402 @@
+//! Syntax tree → checked IR: units and dimensions, schema-driven parameter
+//! validation, names, structure, grids and bands. Every problem becomes a
+//! diagnostic; checking goes on after each so all are reported at once.
+
+use std::collections::HashMap;
+use std::f64::consts::PI;
+
+use crate::diagnostic::{closest, Code, Diagnostic, Span};
+use crate::ir::{self, Bands, ComponentKind, Coupling, Grid, MatMass, SourceId, Stiffness};
+use crate::registry::{KindSchema, NeedsSpread, Origin, ParamSchema, ParamType, Registry};
+use crate::syntax::{self, Ident, Item, Opt, Quantity, RangeAst, Stmt, StmtKind, SyntaxTree, TrackBlock, Value};
+use crate::units::{self, Dimension};
+
+/// The largest frequency grid accepted, in points (SPEC leaves the limit to us;
+/// docs/language.md states it). Larger requests are a `tvl::frequency` error,
+/// not an out-of-memory kill.
+pub const MAX_GRID_POINTS: usize = 2_000_000;
+
+/// What to do with `plugin "path"` statements.
+pub enum Plugins<'a> {
+    /// This build or caller cannot load plugins: the statement is an error.
+    Unsupported,
+    /// Do not load any library (`--no-plugins`, an editor without consent):
+    /// plugin statements and components of unknown kinds get warnings.
+    Skip { reason: &'a str },
+    /// Load them through this host.
+    Load(&'a mut dyn PluginHost),
+}
+
+/// Loads the library of a `plugin "path"` statement and adds its kinds.
+pub trait PluginHost {
+    /// `path` is as written in the file; the host resolves it. On success, the
+    /// names of the kinds added.
+    fn load(&mut self, path: &str, registry: &mut Registry) -> Result<Vec<String>, String>;
+}
+
+/// The result of checking a file.
+#[derive(Debug, Clone)]
+pub struct Checked {
+    /// The model, when there is no error.
+    pub model: Option<ir::Model>,
+    /// Errors and warnings, ordered by position.
+    pub diagnostics: Vec<Diagnostic>,
+    /// `SourceId` → span of the statement it names.
+    pub sources: Vec<Span>,
+    pub tree: SyntaxTree,
+    /// The registry after plugins were added (for editors: completion, hover).
+    pub registry: Registry,
+}
+
+impl Checked {
+    pub fn has_errors(&self) -> bool {
+        self.diagnostics.iter().any(Diagnostic::is_error)
+    }
+    pub fn span_of(&self, id: SourceId) -> Span {
+        self.sources.get(id.0 as usize).copied().unwrap_or_default()
+    }
+}
+
+/// Check a whole file against a registry.
+pub fn check(source: &str, registry: &Registry, plugins: Plugins<'_>) -> Checked {
+    let (tree, mut diags) = syntax::parse(source);
+    let mut registry = registry.clone();
+    let mut cx = Cx { diags: Vec::new(), sources: Vec::new(), skip_plugins: None, unloaded_kinds: false };
+    load_plugins(&tree, &mut registry, plugins, &mut cx);
+    let model = lower(&tree, &registry, &mut cx);
+    diags.append(&mut cx.diags);
+    diags.sort_by_key(|d| (d.span.start, d.span.end));
+    let has_err = diags.iter().any(Diagnostic::is_error);
+    let model = if has_err || cx.unloaded_kinds { None } else { model };
+    Checked { model, diagnostics: diags, sources: cx.sources, tree, registry }
+}
+
+struct Cx {
+    diags: Vec<Diagnostic>,
+    sources: Vec<Span>,
+    /// Why plugins were not loaded, when they were skipped.
+    skip_plugins: Option<String>,
+    /// A component of an unloaded plugin kind was seen: no model can be built.
+    unloaded_kinds: bool,
+}
+
+impl Cx {
+    fn push(&mut self, d: Diagnostic) {
+        self.diags.push(d);
+    }
+    fn source(&mut self, span: Span) -> SourceId {
+        self.sources.push(span);
+        SourceId((self.sources.len() - 1) as u32)
+    }
+}
+
+fn load_plugins(tree: &SyntaxTree, registry: &mut Registry, mut plugins: Plugins<'_>, cx: &mut Cx) {
+    for item in &tree.items {
+        let Item::Stmt(Stmt { kind: StmtKind::Plugin { path }, span }) = item else {
+            continue;
+        };
+        match &mut plugins {
+            Plugins::Unsupported => cx.push(
+                Diagnostic::new(
+                    Code::Plugin,
+                    *span,
+                    format!("cannot load plugin \"{}\": plugins are not supported here", path.text),
+                )
+                .with_label("plugin statement")
+                .with_help("remove the statement, or run a tvl command that loads plugins"),
+            ),
+            Plugins::Skip { reason } => {
+                cx.skip_plugins = Some(reason.to_string());
+                cx.push(
+                    Diagnostic::new(
+                        Code::WarnPluginNotLoaded,
+                        *span,
+                        format!("plugin \"{}\" was not loaded: {reason}", path.text),
+                    )
+                    .with_label("not loaded")
+                    .with_help("components of its kinds are not checked"),
+                );
+            }
+            Plugins::Load(host) => {
+                if let Err(msg) = host.load(&path.text, registry) {
+                    cx.push(
+                        Diagnostic::new(
+                            Code::Plugin,
+                            path.span,
+                            format!("cannot load plugin \"{}\": {msg}", path.text),
+                        )
+                        .with_label("this library"),
+                    );
+                }
+            }
+        }
+    }
+}
+
+fn lower(tree: &SyntaxTree, registry: &Registry, cx: &mut Cx) -> Option<ir::Model> {
+    let mut grid: Option<(Grid, Span)> = None;
+    let mut bands: Option<(Bands, Span)> = None;
+    let mut track_blocks: Vec<&TrackBlock> = Vec::new();
+    let mut compares: Vec<&Stmt> = Vec::new();
+    let mut first_stmt = true;
+    for item in &tree.items {
+        match item {
+            Item::Track(t) => track_blocks.push(t),
+            Item::Stmt(s) => match &s.kind {
+                StmtKind::Version { number } => {
+                    if !first_stmt {
+                        cx.push(
+                            Diagnostic::new(
+                                Code::Structure,
+                                s.span,
+                                "the `tvl` version line must be the first statement",
+                            )
+                            .with_help("move `tvl 1` to the top of the file"),
+                        );
+                    } else if number.text != "1" {
+                        cx.push(
+                            Diagnostic::new(
+                                Code::Structure,
+                                number.span,
+                                format!("unsupported language version `{}`", number.text),
+                            )
+                            .with_label("version")
+                            .with_help("this tvl reads version 1: write `tvl 1`"),
+                        );
+                    }
+                }
+                StmtKind::Frequency { range, options } => {
+                    set_once(&mut grid, lower_grid(range, options, registry, cx), s.span, "frequency", cx)
+                }
+                StmtKind::Bands { kind, range } => {
+                    set_once(&mut bands, lower_bands(kind, range, cx), s.span, "bands", cx)
+                }
+                StmtKind::Plugin { .. } => {}
+                StmtKind::Compare { .. } => compares.push(s),
+                other => cx.push(outside_track(other, s.span)),
+            },
+        }
+        first_stmt = false;
+    }
+
+    if track_blocks.is_empty() {
+        let span = tree.items.first().map_or(Span::new(0, 0), |i| match i {
+            Item::Stmt(s) => s.span,
+            Item::Track(t) => t.header,
+        });
+        cx.push(
+            Diagnostic::new(Code::Structure, Span::new(span.start, span.start), "the file defines no track")
+                .with_help("a file holds one or more blocks `track NAME { … }` ending in a `rock`"),
+        );
+    }
+
+    let default_grid = grid.map(|(g, _)| g).unwrap_or_default();
+    let default_bands = bands.map_or((Bands::default(), None), |(b, s)| (b, Some(s)));
+    let grid_span = grid.map(|(_, s)| s);
+    let mut tracks = Vec::new();
+    let mut names: HashMap<String, (usize, Span)> = HashMap::new();
+    let mut ok = true;
+    for block in &track_blocks {
+        if let Some(name) = &block.name {
+            if let Some((_, first)) = names.get(&name.text) {
+                cx.push(
+                    Diagnostic::new(
+                        Code::DuplicateName,
+                        name.span,
+                        format!("a track named `{}` is already defined", name.text),
+                    )
+                    .with_label("second definition")
+                    .with_related(*first, "first defined here")
+                    .with_help("track names are unique in a file: rename one of them"),
+                );
+            } else {
+                names.insert(name.text.clone(), (tracks.len(), name.span));
+            }
+        }
+        match lower_track(block, registry, default_grid, grid_span, default_bands, cx) {
+            Some(t) => tracks.push(t),
+            None => {
+                ok = false;
+                // Keep indices aligned with names: a placeholder that is never used.
+                tracks.push(placeholder_track());
+            }
+        }
+    }
+
+    let mut comparisons = Vec::new();
+    for s in compares {
+        let StmtKind::Compare { tracks: compared, reference } = &s.kind else {
+            continue;
+        };
+        let source = cx.source(s.span);
+        let resolve = |id: &Ident, cx: &mut Cx| -> Option<usize> {
+            match names.get(&id.text) {
+                Some((i, _)) => Some(*i),
+                None => {
+                    let help = closest(&id.text, names.keys().map(String::as_str))
+                        .map(|c| format!("did you mean `{c}`?"))
+                        .unwrap_or_else(|| {
+                            format!("defined tracks: {}", list(names.keys().map(String::as_str).collect::<Vec<_>>()))
+                        });
+                    cx.push(
+                        Diagnostic::new(Code::UnknownName, id.span, format!("no track named `{}`", id.text))
+                            .with_label("unknown track")
+                            .with_help(help),
+                    );
+                    None
+                }
+            }
+        };
+        let r = resolve(reference, cx);
+        for t in compared {
+            let ti = resolve(t, cx);
+            if let (Some(ti), Some(r)) = (ti, r) {
+                if ok && tracks[ti].grid != tracks[r].grid {
+                    cx.push(
+                        Diagnostic::new(
+                            Code::Frequency,
+                            t.span,
+                            format!("`{}` and `{}` have different frequency grids", t.text, reference.text),
+                        )
+                        .with_label("compared here")
+                        .with_help(
+                            "tracks compared must share one frequency grid: give them the same `frequency` statement",
+                        ),
+                    );
+                }
+                comparisons.push(ir::Comparison { track: ti, reference: r, source });
+            }
+        }
+    }
+    ok.then_some(ir::Model { tracks, comparisons })
+}
+
+fn placeholder_track() -> ir::Track {
+    ir::Track {
+        name: String::new(),
+        source: SourceId(u32::MAX),
+        grid: Grid::default(),
+        bands: Bands::default(),
+        spread: None,
+        components: Vec::new(),
+        nodes: Vec::new(),
+        loads: Vec::new(),
+    }
+}
+
+fn set_once<T>(slot: &mut Option<(T, Span)>, value: Option<T>, span: Span, what: &str, cx: &mut Cx) {
+    if let Some((_, first)) = slot {
+        cx.push(
+            Diagnostic::new(Code::Structure, span, format!("a second `{what}` statement in the same scope"))
+                .with_label("second")
+                .with_related(*first, "first here")
+                .with_help(format!(
+                    "give one `{what}` at the top (for every track) or one inside a track (for that track)"
+                )),
+        );
+    } else if let Some(v) = value {
+        *slot = Some((v, span));
+    }
+}
+
+fn outside_track(kind: &StmtKind, span: Span) -> Diagnostic {
+    let what = match kind {
+        StmtKind::Component { kind, .. } => format!("component `{}`", kind.text),
+        StmtKind::Spread { .. } => "`spread`".into(),
+        StmtKind::Load { .. } => "`load`".into(),
+        StmtKind::Sweep { .. } => "`sweep`".into(),
+        _ => "this statement".into(),
+    };
+    Diagnostic::new(Code::Structure, span, format!("{what} stands outside a track"))
+        .with_label("outside any track")
+        .with_help("put components, `spread`, `load` and `sweep` inside a block `track NAME { … }`")
+}
+
+fn list(mut items: Vec<&str>) -> String {
+    items.sort_unstable();
+    items.iter().map(|s| format!("`{s}`")).collect::<Vec<_>>().join(", ")
+}
+
+// ---------------------------------------------------------------------------
+// Quantities and parameters
+
+/// Format an SI value for messages, in the display unit of its dimension.
+pub fn format_value(v: f64, dim: Option<Dimension>) -> String {
+    match dim {
+        Some(d) if d == Dimension::ANGLE => format!("{}°", short(v.to_degrees())),
+        Some(d) if d == Dimension::RATIO => format!("{} %", short(v * 100.0)),
+        Some(d) => {
+            let u = d.si_unit();
+            if u.is_empty() {
+                short(v)
+            } else {
+                format!("{} {u}", short(v))
+            }
+        }
+        None => short(v),
+    }
+}
+
+fn short(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if (1e-3..1e7).contains(&a) {
+        let s = format!("{:.6}", v);
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    } else {
+        let s = format!("{:.6e}", v);
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        let m = m.trim_end_matches('0').trim_end_matches('.');
+        format!("{m}e{e}")
+    }
+}
+
+/// Evaluate a quantity to SI for the expected type. Reports and returns `None`
+/// on a bad number, unit or dimension.
+fn eval_quantity(
+    q: &Quantity,
+    pname: &str,
+    param: Option<&ParamSchema>,
+    expected: &ParamType,
+    cx: &mut Cx,
+) -> Option<f64> {
+    let n: f64 = match q.number.parse() {
+        Ok(n) => n,
+        Err(_) => {
+            cx.push(Diagnostic::new(Code::Syntax, q.number_span, format!("`{}` is not a number", q.number)));
+            return None;
+        }
+    };
+    if !n.is_finite() {
+        cx.push(
+            Diagnostic::new(Code::Range, q.number_span, format!("the number `{}` is too large to represent", q.number))
+                .with_label("overflows")
+                .with_help("numbers must be finite 64-bit values (below about 1.8e308)"),
+        );
+        return None;
+    }
+    let (factor, dim) = match &q.unit {
+        None => (1.0, None),
+        Some(u) => match units::parse_unit(&u.text) {
+            Ok(unit) => (unit.factor, Some(unit.dim)),
+            Err(e) => {
+                let start = u.span.start + e.offset.min(u.text.len());
+                let end = (start + e.len.max(1)).min(u.span.end);
+                cx.push(
+                    Diagnostic::new(Code::Unit, Span::new(start, end), e.message)
+                        .with_label("unit")
+                        .with_help_opt(e.help),
+                );
+                return None;
+            }
+        },
+    };
+    if let Some(found) = dim {
+        let unit_text = q.unit.as_ref().map(|u| u.text.as_str()).unwrap_or("");
+        match expected {
+            ParamType::Quantity(want) if *want == found => {}
+            ParamType::Quantity(want) => {
+                let eg = want.example_units().first().map(|u| format!(" (e.g. {u})")).unwrap_or_default();
+                let help = param.map(|p| {
+                    let units = want.example_units();
+                    if units.is_empty() {
+                        format!("`{pname}` is the {}: write it as a plain number", p.doc)
+                    } else {
+                        format!("`{pname}` is the {}: write it in {}", p.doc, or_list(units))
+                    }
+                });
+                cx.push(
+                    Diagnostic::new(
+                        Code::Dimension,
+                        q.span,
+                        format!("expected {}{eg}, found {} ({unit_text})", want.describe(), found.describe()),
+                    )
+                    .with_label(format!("{} here", found.describe()))
+                    .with_help_opt(help),
+                );
+                return None;
+            }
+            ParamType::Integer => {
+                cx.push(
+                    Diagnostic::new(
+                        Code::Dimension,
+                        q.span,
+                        format!("expected a whole number, found {} ({unit_text})", found.describe()),
+                    )
+                    .with_label("has a unit")
+                    .with_help(format!("`{pname}` is a count: write it without a unit, e.g. `{pname}=4`")),
+                );
+                return None;
+            }
+            ParamType::Choice(_) => unreachable!("choices are not quantities"),
+        }
+    }
+    let v = match &q.unit {
+        Some(_) => units::Unit { factor, dim: dim.unwrap_or_default() }.to_si(n),
+        None => n,
+    };
+    if !v.is_finite() {
+        cx.push(
+            Diagnostic::new(Code::Range, q.span, format!("`{}` overflows when converted to SI", q.span_text_hint()))
+                .with_help("numbers must be finite 64-bit values in SI"),
+        );
+        return None;
+    }
+    Some(v)
+}
+
+trait SpanTextHint {
+    fn span_text_hint(&self) -> String;
+}
+
+impl SpanTextHint for Quantity {
+    fn span_text_hint(&self) -> String {
+        format!("{}{}", self.number, self.unit.as_ref().map_or("", |u| u.text.as_str()))
+    }
+}
+
+fn or_list(items: &[&str]) -> String {
+    match items {
+        [] => String::new(),
+        [a] => a.to_string(),
+        [init @ .., last] => format!("{} or {last}", init.join(", ")),
+    }
+}
+
+/// Validated parameter values of one statement, in schema order (SI; a choice
+/// is stored as the index of its word).
+#[derive(Debug, Clone)]
+pub struct Values {
+    pub values: Vec<Option<f64>>,
+    pub given: Vec<Option<Span>>,
+    pub complete: bool,
+}
+
+impl Values {
+    fn get(&self, schema: &KindSchema, name: &str) -> Option<f64> {
+        schema.param_index(name).and_then(|i| self.values[i])
+    }
+    fn given(&self, schema: &KindSchema, name: &str) -> bool {
+        schema.param_index(name).is_some_and(|i| self.given[i].is_some())
+    }
+}
+
+/// Check `key=value` options against a schema. `owner` names the statement in
+/// messages (e.g. "`layer ballast`"); `at` is where a missing parameter is
+/// reported. `flags` are the bare words the statement accepts.
+fn validate(schema: &KindSchema, opts: &[Opt], owner: &str, at: Span, flags: &[&str], cx: &mut Cx) -> Values {
+    let n = schema.params.len();
+    let mut values: Vec<Option<f64>> = vec![None; n];
+    let mut given: Vec<Option<Span>> = vec![None; n];
+    let mut complete = true;
+    for opt in opts {
+        let key = &opt.key.text;
+        let Some(idx) = schema.param_index(key) else {
+            if opt.value.is_none() && flags.contains(&key.as_str()) {
+                continue;
+            }
+            let names: Vec<&str> = schema.params.iter().map(|p| p.name.as_str()).chain(flags.iter().copied()).collect();
+            let help = match closest(key, names.iter().copied()) {
+                Some(c) => format!("did you mean `{c}`?"),
+                None => format!("{owner} takes {}", list(names)),
+            };
+            cx.push(
+                Diagnostic::new(Code::UnknownParam, opt.key.span, format!("{owner} has no parameter `{key}`"))
+                    .with_label("unknown parameter")
+                    .with_help(help),
+            );
+            complete = false;
+            continue;
+        };
+        let p = &schema.params[idx];
+        if let Some(first) = given[idx] {
+            cx.push(
+                Diagnostic::new(Code::DuplicateParam, opt.key.span, format!("`{key}` is given twice"))
+                    .with_label("again here")
+                    .with_related(first, "first given here")
+                    .with_help(format!("remove one of the two `{key}=…`")),
+            );
+            continue;
+        }
+        given[idx] = Some(opt.span);
+        let Some(value) = &opt.value else {
+            cx.push(
+                Diagnostic::new(Code::Syntax, opt.span, format!("`{key}` needs a value"))
+                    .with_label("no value")
+                    .with_help(format!("write `{key}=…`, e.g. `{}`", example_for(p))),
+            );
+            complete = false;
+            continue;
+        };
+        match eval_value(value, p, cx) {
+            Some(v) => {
+                if check_range(p, v, value, cx) {
+                    values[idx] = Some(v);
+                } else {
+                    complete = false;
+                }
+            }
+            None => complete = false,
+        }
+    }
+
+    // Alternatives: at most one set, each complete; exactly one when required.
+    for alt in &schema.alternatives {
+        let touched: Vec<(usize, Vec<usize>)> = alt
+            .sets
+            .iter()
+            .enumerate()
+            .filter_map(|(si, set)| {
+                let g: Vec<usize> =
+                    set.iter().filter_map(|p| schema.param_index(p)).filter(|&i| given[i].is_some()).collect();
+                (!g.is_empty()).then_some((si, g))
+            })
+            .collect();
+        if touched.len() > 1 {
+            let a = touched[0].1[0];
+            let b = touched[1].1[0];
+            let (na, nb) = (&schema.params[a].name, &schema.params[b].name);
+            cx.push(
+                Diagnostic::new(
+                    Code::ConflictingParams,
+                    given[b].unwrap_or(at),
+                    format!("{owner} has both `{na}` and `{nb}`; give only one"),
+                )
+                .with_label(format!("conflicts with `{na}`"))
+                .with_related(given[a].unwrap_or(at), format!("`{na}` given here"))
+                .with_help(format!(
+                    "`{na}` is the {} and `{nb}` the {}: they say the same thing two ways",
+                    schema.params[a].doc, schema.params[b].doc
+                )),
+            );
+            complete = false;
+        } else if let Some((si, g)) = touched.first() {
+            let set = &alt.sets[*si];
+            for p in set {
+                let i = schema.param_index(p).expect("schema: alternative names a parameter");
+                if given[i].is_none() {
+                    let with: Vec<&str> = g.iter().map(|&j| schema.params[j].name.as_str()).collect();
+                    cx.push(
+                        Diagnostic::new(
+                            Code::MissingParam,
+                            at,
+                            format!("{owner} needs `{p}` together with {}", list(with)),
+                        )
+                        .with_label(format!("`{p}` missing"))
+                        .with_help(format!("add `{}`", example_for(&schema.params[i]))),
+                    );
+                    complete = false;
+                }
+            }
+        } else if alt.required {
+            let opts: Vec<String> =
+                alt.sets.iter().map(|s| s.iter().map(|p| format!("`{p}`")).collect::<Vec<_>>().join(" and ")).collect();
+            let first = schema.param_index(&alt.sets[0][0]).expect("schema");
+            cx.push(
+                Diagnostic::new(Code::MissingParam, at, format!("{owner} needs {}", opts.join(" or ")))
+                    .with_label("missing parameter")
+                    .with_help(format!("add one, e.g. `{}`", example_for(&schema.params[first]))),
+            );
+            complete = false;
+        }
+    }
+    // Required parameters outside alternatives; defaults.
+    for (i, p) in schema.params.iter().enumerate() {
+        if given[i].is_some() {
+            continue;
+        }
+        if schema.alternative_of(&p.name).is_some() {
+            continue;
+        }
+        match p.default {
+            Some(d) => values[i] = Some(d),
+            None => {
+                cx.push(
+                    Diagnostic::new(Code::MissingParam, at, format!("{owner} needs `{}`", p.name))
+                        .with_label(format!("`{}` missing", p.name))
+                        .with_help(format!("add `{}` ({})", example_for(p), p.doc)),
+                );
+                complete = false;
+            }
+        }
+    }
+    // Defaults of untouched alternative members (damp, loss, mass).
+    for (i, p) in schema.params.iter().enumerate() {
+        if values[i].is_none() && given[i].is_none() {
+            if let Some(d) = p.default {
+                values[i] = Some(d);
+            }
+        }
+    }
+    Values { values, given, complete }
+}
+
+fn example_for(p: &ParamSchema) -> String {
+    let v = match &p.ty {
+        ParamType::Quantity(d) => {
+            let u = d.example_units().first().copied().unwrap_or("");
+            let num = match p.name.as_str() {
+                "thickness" => "0.3",
+                "damp" => "10",
+                "angle" => "26.6",
+                "E" => "200",
+                "rho" => "2000",
+                "cp" => "5000",
+                "k" => "500",
+                "s" => "20",
+                "mass" => "1500",
+                "f0" => "3",
+                _ => "1",
+            };
+            let u = match (p.name.as_str(), u) {
+                ("E", _) => "MPa",
+                ("k", _) => "MN/m",
+                ("s", _) => "MN/m3",
+                ("rho", _) => "kg/m3",
+                (_, u) => u,
+            };
+            format!("{num}{u}")
+        }
+        ParamType::Integer => "4".into(),
+        ParamType::Choice(c) => c.first().cloned().unwrap_or_default(),
+    };
+    format!("{}={v}", p.name)
+}
+
+fn eval_value(value: &Value, p: &ParamSchema, cx: &mut Cx) -> Option<f64> {
+    match (&p.ty, value) {
+        (ParamType::Choice(words), Value::Name(w)) => match words.iter().position(|x| *x == w.text) {
+            Some(i) => Some(i as f64),
+            None => {
+                let help = closest(&w.text, words.iter().map(String::as_str))
+                    .map(|c| format!("did you mean `{c}`?"))
+                    .unwrap_or_else(|| {
+                        format!("`{}` is one of {}", p.name, list(words.iter().map(String::as_str).collect()))
+                    });
+                cx.push(
+                    Diagnostic::new(
+                        Code::Range,
+                        w.span,
+                        format!(
+                            "`{}` must be one of {}, found `{}`",
+                            p.name,
+                            list(words.iter().map(String::as_str).collect()),
+                            w.text
+                        ),
+                    )
+                    .with_label("not allowed")
+                    .with_help(help),
+                );
+                None
+            }
+        },
+        (ParamType::Choice(words), other) => {
+            cx.push(
+                Diagnostic::new(
+                    Code::Syntax,
+                    other.span(),
+                    format!("`{}` takes a word: one of {}", p.name, list(words.iter().map(String::as_str).collect())),
+                )
+                .with_label("expected a word"),
+            );
+            None
+        }
+        (ty, Value::Quantity(q)) => {
+            let v = eval_quantity(q, &p.name, Some(p), ty, cx)?;
+            if matches!(ty, ParamType::Integer) && v.fract() != 0.0 {
+                cx.push(
+                    Diagnostic::new(
+                        Code::Range,
+                        q.span,
+                        format!("`{}` must be a whole number, found {}", p.name, short(v)),
+                    )
+                    .with_label("not whole"),
+                );
+                return None;
+            }
+            Some(v)
+        }
+        (ty, other) => {
+            let what = match ty {
+                ParamType::Quantity(d) => {
+                    let eg = d.example_units().first().map(|u| format!(" (e.g. 1{u})")).unwrap_or_default();
+                    format!("{}{eg}", d.describe())
+                }
+                _ => "a whole number".into(),
+            };
+            let found = match other {
+                Value::Name(n) => format!("the name `{}`", n.text),
+                Value::Str(_) => "a string".into(),
+                Value::Quantity(_) => unreachable!(),
+            };
+            cx.push(
+                Diagnostic::new(Code::Syntax, other.span(), format!("`{}` takes {what}, found {found}", p.name))
+                    .with_label("expected a number")
+                    .with_help(format!("write e.g. `{}`", example_for(p))),
+            );
+            None
+        }
+    }
+}
+
+/// Range check and cautions; returns whether the value is allowed.
+fn check_range(p: &ParamSchema, v: f64, value: &Value, cx: &mut Cx) -> bool {
+    if matches!(p.ty, ParamType::Choice(_)) {
+        return true;
+    }
+    let dim = p.dimension();
+    let low = p.min.is_some_and(|b| if b.inclusive { v < b.value } else { v <= b.value });
+    let high = p.max.is_some_and(|b| if b.inclusive { v > b.value } else { v >= b.value });
+    if low || high {
+        let cond = match (p.min, p.max) {
+            (Some(lo), None) => format!("{} {}", if lo.inclusive { "≥" } else { ">" }, format_value(lo.value, dim)),
+            (None, Some(hi)) => format!("{} {}", if hi.inclusive { "≤" } else { "<" }, format_value(hi.value, dim)),
+            (Some(lo), Some(hi)) => format!(
+                "in {}{}, {}{}",
+                if lo.inclusive { "[" } else { "(" },
+                format_value(lo.value, dim),
+                format_value(hi.value, dim),
+                if hi.inclusive { "]" } else { ")" }
+            ),
+            (None, None) => unreachable!(),
+        };
+        let bare = matches!(value, Value::Quantity(q) if q.unit.is_none());
+        let help = if bare && dim == Some(Dimension::RATIO) && v > 1.0 && v <= 100.0 {
+            format!("a bare number is a fraction: write `{}={}%` for {} percent", p.name, short(v), short(v))
+        } else if bare && dim == Some(Dimension::ANGLE) {
+            format!("a bare angle is in radians: write `{}={}deg` for degrees", p.name, short(v))
+        } else {
+            format!("`{}` ({}) must be {cond}", p.name, p.doc)
+        };
+        cx.push(
+            Diagnostic::new(
+                Code::Range,
+                value.span(),
+                format!("`{}` must be {cond}, found {}", p.name, format_value(v, dim)),
+            )
+            .with_label("out of range")
+            .with_help(help),
+        );
+        return false;
+    }
+    if let Some(c) = &p.caution {
+        if c.above.is_some_and(|a| v > a) || c.below.is_some_and(|b| v < b) {
+            cx.push(
+                Diagnostic::new(c.code, value.span(), format!("`{}={}`: {}", p.name, format_value(v, dim), c.message))
+                    .with_label("suspicious value"),
+            );
+        }
+    }
+    true
+}
+
+// ---------------------------------------------------------------------------
+// Grids and bands
+
+fn quantity_of(q: &Quantity, what: &str, dim: Dimension, cx: &mut Cx) -> Option<f64> {
+    eval_quantity(q, what, None, &ParamType::Quantity(dim), cx)
+}
+
+fn lower_grid(range: &RangeAst, options: &[Opt], registry: &Registry, cx: &mut Cx) -> Option<Grid> {
+    let lo = quantity_of(&range.from, "frequency", Dimension::FREQUENCY, cx);
+    let hi = quantity_of(&range.to, "frequency", Dimension::FREQUENCY, cx);
+    let schema = registry.frequency_schema();
+    let vals = validate(schema, options, "`frequency`", range.span, &["log"], cx);
+    let log = options.iter().find(|o| o.key.text == "log" && o.value.is_none());
+    let (lo, hi) = (lo?, hi?);
+    let mut ok = vals.complete;
+    if lo <= 0.0 {
+        cx.push(
+            Diagnostic::new(
+                Code::Range,
+                range.from.span,
+                format!("frequencies must be > 0 Hz, found {}", format_value(lo, Some(Dimension::FREQUENCY))),
+            )
+            .with_label("not positive"),
+        );
+        ok = false;
+    }
+    if hi <= lo {
+        cx.push(
+            Diagnostic::new(Code::Range, range.to.span, "the upper frequency must be above the lower")
+                .with_label("not above the lower bound")
+                .with_help(format!(
+                    "write the range low to high, e.g. `{}..{}`",
+                    range.to.span_text_hint(),
+                    range.from.span_text_hint()
+                )),
+        );
+        ok = false;
+    }
+    if !ok {
+        return None;
+    }
+    let step = vals.get(schema, "step");
+    let points = vals.get(schema, "points");
+    let grid = match (step, points) {
+        (_, Some(n)) => {
+            if n > MAX_GRID_POINTS as f64 {
+                cx.push(too_many_points(n, range.span.join(options.last().map_or(range.span, |o| o.span))));
+                return None;
+            }
+            Grid::Points { start: lo, stop: hi, n: n as usize, log: log.is_some() }
+        }
+        (s, None) => {
+            if let Some(l) = log {
+                cx.push(
+                    Diagnostic::new(Code::Frequency, l.span, "`log` applies to a grid given by `points=N`")
+                        .with_label("no effect on a step grid")
+                        .with_help("write `frequency 10Hz..500Hz points=300 log`"),
+                );
+                return None;
+            }
+            let step = s.unwrap_or(1.0);
+            let n = Grid::step_count(lo, hi, step);
+            match n {
+                Some(n) if n <= MAX_GRID_POINTS => {}
+                _ => {
+                    let n = ((hi - lo) / step).floor() + 1.0;
+                    cx.push(too_many_points(n, range.span.join(options.last().map_or(range.span, |o| o.span))));
+                    return None;
+                }
+            }
+            Grid::Step { start: lo, stop: hi, step }
+        }
+    };
+    if grid.len() < 2 {
+        cx.push(
+            Diagnostic::new(Code::Frequency, range.span, "the frequency grid has a single point")
+                .with_label("one point")
+                .with_help("use a smaller `step`, or `points=N` with N ≥ 2"),
+        );
+        return None;
+    }
+    Some(grid)
+}
+
+fn too_many_points(n: f64, span: Span) -> Diagnostic {
+    Diagnostic::new(
+        Code::Frequency,
+        span,
+        format!("the frequency grid has {} points, more than the limit of {MAX_GRID_POINTS}", short(n)),
+    )
+    .with_label("too many points")
+    .with_help("use a coarser `step` or fewer `points`; split a very fine study into several ranges")
+}
+
+fn lower_bands(kind: &Ident, range: &RangeAst, cx: &mut Cx) -> Option<Bands> {
+    if kind.text != "third-octave" {
+        cx.push(
+            Diagnostic::new(Code::Frequency, kind.span, format!("unknown band kind `{}`", kind.text))
+                .with_label("unknown")
+                .with_help("tvl computes `third-octave` bands: write `bands third-octave 20Hz..315Hz`"),
+        );
+        return None;
+    }
+    let lo = quantity_of(&range.from, "band", Dimension::FREQUENCY, cx);
+    let hi = quantity_of(&range.to, "band", Dimension::FREQUENCY, cx);
+    let band = |q: &Quantity, f: f64, cx: &mut Cx| -> Option<i32> {
+        let n = Bands::from_frequency(f);
+        if n.is_none() {
+            let near = (10.0 * f.log10()).round().clamp(Bands::MIN_BAND as f64, Bands::MAX_BAND as f64) as i32;
+            cx.push(
+                Diagnostic::new(
+                    Code::Frequency,
+                    q.span,
+                    format!("{} is not a third-octave band", format_value(f, Some(Dimension::FREQUENCY))),
+                )
+                .with_label("not a band centre")
+                .with_help(format!(
+                    "bands are named by their nominal centre (… 16, 20, 25, 31.5, 40 …); the nearest is {} Hz",
+                    short(Bands::nominal(near))
+                )),
+            );
+        }
+        n
+    };
+    let a = lo.and_then(|f| band(&range.from, f, cx));
+    let b = hi.and_then(|f| band(&range.to, f, cx));
+    let (a, b) = (a?, b?);
+    if b < a {
+        cx.push(
+            Diagnostic::new(Code::Range, range.to.span, "the upper band must not be below the lower")
+                .with_label("below the lower band"),
+        );
+        return None;
+    }
+    Some(Bands { first: a, last: b })
+}
+
+/// Every band must hold at least one grid point.
+fn check_bands_cover(grid: &Grid, bands: &Bands, span: Span, cx: &mut Cx) -> bool {
+    let f = grid.frequencies();
+    let mut ok = true;
+    for n in bands.numbers() {
+        let (lo, hi) = Bands::edges(n);
+        let i = f.partition_point(|&x| x < lo);
+        if i >= f.len() || f[i] >= hi {
+            cx.push(
+                Diagnostic::new(
+                    Code::Frequency,
+                    span,
+                    format!(
+                        "the {} Hz band ({:.1}–{:.1} Hz) holds no point of the frequency grid",
+                        short(Bands::nominal(n)),
+                        lo,
+                        hi
+                    ),
+                )
+                .with_label("empty band")
+                .with_help("widen or refine the `frequency` grid, or narrow the `bands` range"),
+            );
+            ok = false;
+        }
+    }
+    ok
+}
+
+// ---------------------------------------------------------------------------
+// Tracks
+
+fn lower_track(
+    block: &TrackBlock,
+    registry: &Registry,
+    default_grid: Grid,
+    grid_span: Option<Span>,
+    default_bands: (Bands, Option<Span>),
+    cx: &mut Cx,
+) -> Option<ir::Track> {
+    let track_name = block.name.as_ref().map_or("?", |n| n.text.as_str());
+    let header_span = block.name.as_ref().map_or(block.header, |n| n.span);
+    let source = cx.source(block.header);
+    let mut ok = block.name.is_some();
+    let mut grid: Option<(Grid, Span)> = None;
+    let mut bands: Option<(Bands, Span)> = None;
+    let mut spread: Option<ir::Spread> = None;
+    let mut spread_span: Option<Span> = None;
+    let mut components: Vec<(ir::Component, Span, Span)> = Vec::new(); // (component, name span, stmt span)
+    let mut load_stmts: Vec<&Stmt> = Vec::new();
+    let mut comp_names: HashMap<String, Span> = HashMap::new();
+
+    for item in &block.body {
+        let s = match item {
+            Item::Track(inner) => {
+                cx.push(
+                    Diagnostic::new(Code::Structure, inner.header, "tracks cannot be nested")
+                        .with_label("a track inside a track")
+                        .with_related(block.header, "inside this track")
+                        .with_help("close the outer track with `}` before opening the next"),
+                );
+                ok = false;
+                continue;
+            }
+            Item::Stmt(s) => s,
+        };
+        match &s.kind {
+            StmtKind::Frequency { range, options } => {
+                let g = lower_grid(range, options, registry, cx);
+                ok &= g.is_some();
+                set_once(&mut grid, g, s.span, "frequency", cx);
+            }
+            StmtKind::Bands { kind, range } => {
+                let b = lower_bands(kind, range, cx);
+                ok &= b.is_some();
+                set_once(&mut bands, b, s.span, "bands", cx);
+            }
+            StmtKind::Spread { options } => {
+                if let Some(first) = spread_span {
+                    cx.push(
+                        Diagnostic::new(Code::Structure, s.span, "a track has one `spread` statement")
+                            .with_label("second spread")
+                            .with_related(first, "first here")
+                            .with_help("the spreading angle is constant through the substructure: keep one `spread`"),
+                    );
+                    ok = false;
+                    continue;
+                }
+                spread_span = Some(s.span);
+                let schema = registry.spread_schema();
+                let v = validate(schema, options, "`spread`", s.span, &[], cx);
+                if !v.complete {
+                    ok = false;
+                    continue;
+                }
+                let angle = v.get(schema, "angle").unwrap_or(0.0);
+                let (length, width) = match v.get(schema, "area") {
+                    Some(a) => (a.sqrt(), a.sqrt()),
+                    None => (v.get(schema, "length").unwrap_or(1.0), v.get(schema, "width").unwrap_or(1.0)),
+                };
+                let src = cx.source(s.span);
+                spread = Some(ir::Spread { angle, length, width, before_component: components.len(), source: src });
+            }
+            StmtKind::Component { kind, name, params } => {
+                let Some(schema) = registry.get(&kind.text) else {
+                    if cx.skip_plugins.is_some() {
+                        cx.push(
+                            Diagnostic::new(
+                                Code::WarnPluginNotLoaded,
+                                kind.span,
+                                format!(
+                                    "kind `{}` is not built in; it may come from a plugin that was not loaded",
+                                    kind.text
+                                ),
+                            )
+                            .with_label("not checked"),
+                        );
+                        cx.unloaded_kinds = true;
+                        continue;
+                    }
+                    let cands: Vec<&str> = registry.kind_names().chain(syntax::KEYWORDS.iter().copied()).collect();
+                    let help = match closest(&kind.text, cands.iter().copied()) {
+                        Some(c) => format!("did you mean `{c}`?"),
+                        None => format!("the kinds are {}", list(registry.kind_names().collect())),
+                    };
+                    cx.push(
+                        Diagnostic::new(
+                            Code::UnknownKind,
+                            kind.span,
+                            format!("unknown component kind `{}`", kind.text),
+                        )
+                        .with_label("unknown kind")
+                        .with_help(help),
+                    );
+                    ok = false;
+                    continue;
+                };
+                if let Some(first) = comp_names.get(&name.text) {
+                    cx.push(
+                        Diagnostic::new(
+                            Code::DuplicateName,
+                            name.span,
+                            format!("`{}` is already a component of track `{track_name}`", name.text),
+                        )
+                        .with_label("second definition")
+                        .with_related(*first, "first defined here")
+                        .with_help("component names are unique in a track (loads and outputs refer to them)"),
+                    );
+                    ok = false;
+                } else {
+                    comp_names.insert(name.text.clone(), name.span);
+                }
+                let owner = format!("`{} {}`", kind.text, name.text);
+                let at = kind.span.join(name.span);
+                let v = validate(schema, params, &owner, at, &[], cx);
+                // Spread needed?
+                let needs = match &schema.needs_spread {
+                    NeedsSpread::Never => false,
+                    NeedsSpread::Always => true,
+                    NeedsSpread::When(ps) => ps.iter().any(|p| v.given(schema, p)),
+                };
+                if needs && spread.is_none() {
+                    cx.push(
+                        Diagnostic::new(Code::Structure, at, format!("{owner} needs the load spreading, but no `spread` stands before it"))
+                            .with_label("area unknown here")
+                            .with_help("add `spread angle=26.6deg length=2.6m width=0.3m` (or `area=…`) above the first area-dependent component"),
+                    );
+                    ok = false;
+                }
+                if !v.complete {
+                    ok = false;
+                    continue;
+                }
+                let Some(ck) = build_kind(schema, &v, cx, at) else {
+                    ok = false;
+                    continue;
+                };
+                let src = cx.source(s.span);
+                components.push((
+                    ir::Component { name: name.text.clone(), source: src, node: 0, kind: ck },
+                    name.span,
+                    s.span,
+                ));
+            }
+            StmtKind::Load { .. } => load_stmts.push(s),
+            StmtKind::Sweep { .. } => {
+                cx.push(
+                    Diagnostic::new(Code::Structure, s.span, "`sweep` is not supported by this version of tvl")
+                        .with_label("not supported")
+                        .with_help("write one track per variant for now"),
+                );
+                ok = false;
+            }
+            StmtKind::Compare { .. } => {
+                cx.push(
+                    Diagnostic::new(Code::Structure, s.span, "`compare` stands outside the tracks")
+                        .with_label("inside a track")
+                        .with_help("move `compare A against B` below the track blocks"),
+                );
+                ok = false;
+            }
+            StmtKind::Plugin { .. } | StmtKind::Version { .. } => {
+                cx.push(
+                    Diagnostic::new(
+                        Code::Structure,
+                        s.span,
+                        "this statement belongs at the top of the file, not inside a track",
+                    )
+                    .with_label("inside a track"),
+                );
+                ok = false;
+            }
+        }
+    }
+
+    // Structure: non-empty, exactly one rock, last.
+    let n_rock = components.iter().filter(|(c, _, _)| matches!(c.kind, ComponentKind::Rock { .. })).count();
+    if block.body.iter().all(|i| !matches!(i, Item::Stmt(Stmt { kind: StmtKind::Component { .. }, .. }))) {
+        cx.push(
+            Diagnostic::new(Code::Structure, header_span, format!("track `{track_name}` is empty"))
+                .with_label("no components")
+                .with_help("a track is a chain of components from the vehicle down to a `rock`"),
+        );
+        return None;
+    }
+    if !ok && components.is_empty() {
+        return None;
+    }
+    if n_rock == 0 {
+        if ok {
+            cx.push(
+                Diagnostic::new(Code::Structure, header_span, format!("track `{track_name}` has no `rock`"))
+                    .with_label("never reaches the rock")
+                    .with_help("end the track with the tunnel floor, e.g. `rock floor rho=2700kg/m3 cp=5000m/s`"),
+            );
+        }
+        return None;
+    }
+    let mut seen_rock: Option<Span> = None;
+    for (c, name_span, stmt_span) in &components {
+        if let Some(rock_span) = seen_rock {
+            let msg = if matches!(c.kind, ComponentKind::Rock { .. }) {
+                format!("track `{track_name}` has a second `rock`")
+            } else {
+                format!("`{}` stands below the `rock`", c.name)
+            };
+            cx.push(
+                Diagnostic::new(Code::Structure, *stmt_span, msg)
+                    .with_label("after the rock")
+                    .with_related(rock_span, "the rock")
+                    .with_help("the `rock` is the last component of a track, and there is one"),
+            );
+            ok = false;
+            break;
+        }
+        if matches!(c.kind, ComponentKind::Rock { .. }) {
+            seen_rock = Some(*name_span);
+        }
+    }
+
+    // Grid and bands for this track.
+    let (grid, gspan) = match grid {
+        Some((g, s)) => (g, Some(s)),
+        None => (default_grid, grid_span),
+    };
+    let (bands, bspan) = match bands {
+        Some((b, s)) => (b, Some(s)),
+        None => default_bands,
+    };
+    if ok {
+        let span = bspan.or(gspan).unwrap_or(header_span);
+        ok &= check_bands_cover(&grid, &bands, span, cx);
+    }
+
+    // Nodes.
+    let mut nodes: Vec<Option<String>> = vec![None];
+    let mut node_spans: HashMap<String, Span> = HashMap::new();
+    let mut cur = 0usize;
+    let count = components.len();
+    for (idx, (c, name_span, _)) in components.iter_mut().enumerate() {
+        c.node = cur;
+        let is_rock = idx + 1 == count && matches!(c.kind, ComponentKind::Rock { .. });
+        if is_rock || nodes[cur].is_none() {
+            nodes[cur] = Some(c.name.clone());
+        }
+        node_spans.entry(c.name.clone()).or_insert(*name_span);
+        let add = c.kind.added_nodes();
+        for k in 1..=add {
+            let name = if k < add { Some(format!("{}_{k}", c.name)) } else { None };
+            if let Some(n) = &name {
+                if let Some(first) = comp_names.get(n) {
+                    cx.push(
+                        Diagnostic::new(
+                            Code::DuplicateName,
+                            *name_span,
+                            format!("the slices of `{}` are named `{}_1` …, but `{n}` is taken", c.name, c.name),
+                        )
+                        .with_label("slice names clash")
+                        .with_related(*first, "this component")
+                        .with_help("rename the component or the layer"),
+                    );
+                    ok = false;
+                }
+            }
+            nodes.push(name);
+        }
+        cur += add;
+    }
+    let nodes: Vec<String> =
+        nodes.into_iter().enumerate().map(|(i, n)| n.unwrap_or_else(|| format!("node{i}"))).collect();
+
+    // Loads.
+    let load_schema = registry.load_schema();
+    let mut loads = Vec::new();
+    let coupling = components.last().and_then(|(c, _, _)| match c.kind {
+        ComponentKind::Rock { coupling, .. } => Some(coupling),
+        _ => None,
+    });
+    for s in load_stmts {
+        let StmtKind::Load { target, amplitude, options } = &s.kind else {
+            continue;
+        };
+        let amp = eval_quantity(amplitude, "load", None, &ParamType::Quantity(Dimension::FORCE), cx);
+        let v = validate(load_schema, options, "`load`", s.span, &[], cx);
+        let found = components.iter().position(|(c, _, _)| c.name == target.text);
+        let node = match found {
+            Some(ci) => Some((ci, components[ci].0.node)),
+            None => nodes.iter().position(|n| *n == target.text).map(|ni| {
+                let ci = components.iter().rposition(|(c, _, _)| c.node <= ni).unwrap_or(0);
+                (ci, ni)
+            }),
+        };
+        let Some((ci, node)) = node else {
+            let help =
+                closest(&target.text, nodes.iter().map(String::as_str).chain(comp_names.keys().map(String::as_str)))
+                    .map(|c| format!("did you mean `{c}`?"))
+                    .unwrap_or_else(|| {
+                        format!(
+                            "the components of `{track_name}` are {}",
+                            list(comp_names.keys().map(String::as_str).collect())
+                        )
+                    });
+            cx.push(
+                Diagnostic::new(
+                    Code::UnknownName,
+                    target.span,
+                    format!("track `{track_name}` has no component `{}`", target.text),
+                )
+                .with_label("unknown component")
+                .with_help(help),
+            );
+            ok = false;
+            continue;
+        };
+        if node + 1 == nodes.len() && coupling == Some(Coupling::Rigid) {
+            cx.push(
+                Diagnostic::new(
+                    Code::Structure,
+                    target.span,
+                    format!("`{}` is on the rock node, which does not move with `coupling=rigid`", target.text),
+                )
+                .with_label("load on a fixed node")
+                .with_help("load a component above the rock, or give the rock `coupling=dashpot`"),
+            );
+            ok = false;
+            continue;
+        }
+        let (Some(amp), true) = (amp, v.complete) else {
+            ok = false;
+            continue;
+        };
+        let phase = v.get(load_schema, "phase").unwrap_or(0.0);
+        let src = cx.source(s.span);
+        loads.push(ir::Load { component: ci, node, amplitude: amp, phase, source: src });
+    }
+    if ok && loads.is_empty() {
+        cx.push(
+            Diagnostic::new(Code::Structure, header_span, format!("track `{track_name}` has no load"))
+                .with_label("nothing excites this track")
+                .with_help("add a harmonic force where it acts, e.g. `load axle 1kN`"),
+        );
+        ok = false;
+    }
+    let _ = node_spans;
+    ok.then(|| ir::Track {
+        name: track_name.to_string(),
+        source,
+        grid,
+        bands,
+        spread,
+        components: components.into_iter().map(|(c, _, _)| c).collect(),
+        nodes,
+        loads,
+    })
+}
+
+fn damping_of(schema: &KindSchema, v: &Values) -> f64 {
+    if v.given(schema, "loss") {
+        v.get(schema, "loss").unwrap_or(0.0) / 2.0
+    } else {
+        v.get(schema, "damp").unwrap_or(0.0)
+    }
+}
+
+/// Map validated values of a kind onto its IR.
+fn build_kind(schema: &KindSchema, v: &Values, cx: &mut Cx, at: Span) -> Option<ComponentKind> {
+    let g = |n: &str| v.get(schema, n);
+    let given = |n: &str| v.given(schema, n);
+    let stiffness = || {
+        if given("s") {
+            Stiffness::PerArea(g("s").unwrap_or(0.0))
+        } else {
+            Stiffness::Total(g("k").unwrap_or(0.0))
+        }
+    };
+    match &schema.origin {
+        Origin::Builtin => {}
+        Origin::Plugin { stiffness, .. } => {
+            let values: Vec<f64> = v.values.iter().map(|x| x.unwrap_or(f64::NAN)).collect();
+            let thickness = schema.has_thickness.then(|| g("thickness").unwrap_or(0.0));
+            return Some(ComponentKind::External(ir::External { kind: stiffness.clone(), values, thickness }));
+        }
+        Origin::Unloaded => {
+            cx.unloaded_kinds = true;
+            let _ = at;
+            return None;
+        }
+    }
+    let damping = damping_of(schema, v);
+    Some(match schema.name.as_str() {
+        "mass" => ComponentKind::Mass { mass: g("mass")? },
+        "spring" => ComponentKind::Spring { stiffness: stiffness(), damping },
+        "mass_spring" => {
+            let m = g("mass")?;
+            let k = if given("f0") { m * (2.0 * PI * g("f0")?).powi(2) } else { g("k")? };
+            if k <= 0.0 {
+                cx.push(
+                    Diagnostic::new(Code::Range, at, "`f0` with a zero mass gives no stiffness")
+                        .with_label("k = m(2πf0)² = 0")
+                        .with_help("give `k` directly, or a mass > 0"),
+                );
+                return None;
+            }
+            ComponentKind::MassSpring { mass: m, k, damping }
+        }
+        "mat" => ComponentKind::Mat {
+            thickness: g("thickness")?,
+            stiffness: stiffness(),
+            mass: if given("rho") { MatMass::Density(g("rho")?) } else { MatMass::Total(g("mass").unwrap_or(0.0)) },
+            damping,
+        },
+        "layer" => {
+            let rho = g("rho")?;
+            let e = if given("cp") { rho * g("cp")?.powi(2) } else { g("E")? };
+            ComponentKind::Layer {
+                thickness: g("thickness")?,
+                rho,
+                e,
+                damping,
+                sublayers: g("sublayers").unwrap_or(1.0) as u32,
+            }
+        }
+        "rock" => {
+            let rho = g("rho")?;
+            let cp = if given("E") { (g("E")? / rho).sqrt() } else { g("cp")? };
+            let coupling = if g("coupling").unwrap_or(0.0) as usize == 1 { Coupling::Dashpot } else { Coupling::Rigid };
+            ComponentKind::Rock { rho, cp, coupling }
+        }
+        other => unreachable!("built-in kind `{other}` without IR mapping"),
+    })
+}

@@ -1,0 +1,263 @@
+//! Diagnostics: one type for errors and warnings, with a stable code, a byte
+//! span, a message, an optional label and help line, and related spans.
+//! Rendering (miette, JSON) works from this type alone.
+
+use std::fmt;
+
+use serde::Serialize;
+
+/// A byte range `start..end` in the source text.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default, Serialize)]
+pub struct Span {
+    pub start: usize,
+    pub end: usize,
+}
+
+impl Span {
+    pub fn new(start: usize, end: usize) -> Self {
+        Span { start, end: end.max(start) }
+    }
+    pub fn len(&self) -> usize {
+        self.end - self.start
+    }
+    pub fn is_empty(&self) -> bool {
+        self.start == self.end
+    }
+    /// The smallest span covering both.
+    pub fn join(self, other: Span) -> Span {
+        Span::new(self.start.min(other.start), self.end.max(other.end))
+    }
+}
+
+impl From<Span> for miette::SourceSpan {
+    fn from(s: Span) -> Self {
+        (s.start, s.len()).into()
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Severity {
+    Error,
+    Warning,
+}
+
+/// The stable diagnostic codes of SPEC §1.5.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Code {
+    Syntax,
+    Unit,
+    Dimension,
+    UnknownKind,
+    UnknownParam,
+    MissingParam,
+    DuplicateParam,
+    ConflictingParams,
+    Range,
+    DuplicateName,
+    UnknownName,
+    Structure,
+    Frequency,
+    Plugin,
+    Singular,
+    /// `damp` above 0.5.
+    WarnHighDamping,
+    /// A `layer` with `rho` below 1 kg/m³ (the paper's "nearly massless ballast").
+    WarnNearlyMassless,
+    /// A plugin component that was not checked because plugins were not loaded.
+    WarnPluginNotLoaded,
+    /// A track that no `compare` uses and that has nothing else to say: not used.
+    WarnUnused,
+}
+
+impl Code {
+    pub const ALL: [Code; 19] = [
+        Code::Syntax,
+        Code::Unit,
+        Code::Dimension,
+        Code::UnknownKind,
+        Code::UnknownParam,
+        Code::MissingParam,
+        Code::DuplicateParam,
+        Code::ConflictingParams,
+        Code::Range,
+        Code::DuplicateName,
+        Code::UnknownName,
+        Code::Structure,
+        Code::Frequency,
+        Code::Plugin,
+        Code::Singular,
+        Code::WarnHighDamping,
+        Code::WarnNearlyMassless,
+        Code::WarnPluginNotLoaded,
+        Code::WarnUnused,
+    ];
+
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Code::Syntax => "tvl::syntax",
+            Code::Unit => "tvl::unit",
+            Code::Dimension => "tvl::dimension",
+            Code::UnknownKind => "tvl::unknown_kind",
+            Code::UnknownParam => "tvl::unknown_param",
+            Code::MissingParam => "tvl::missing_param",
+            Code::DuplicateParam => "tvl::duplicate_param",
+            Code::ConflictingParams => "tvl::conflicting_params",
+            Code::Range => "tvl::range",
+            Code::DuplicateName => "tvl::duplicate_name",
+            Code::UnknownName => "tvl::unknown_name",
+            Code::Structure => "tvl::structure",
+            Code::Frequency => "tvl::frequency",
+            Code::Plugin => "tvl::plugin",
+            Code::Singular => "tvl::singular",
+            Code::WarnHighDamping => "tvl::warning::high_damping",
+            Code::WarnNearlyMassless => "tvl::warning::nearly_massless",
+            Code::WarnPluginNotLoaded => "tvl::warning::plugin_not_loaded",
+            Code::WarnUnused => "tvl::warning::unused",
+        }
+    }
+
+    pub fn is_warning(&self) -> bool {
+        self.as_str().starts_with("tvl::warning::")
+    }
+}
+
+impl fmt::Display for Code {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl Serialize for Code {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.as_str())
+    }
+}
+
+/// One problem in a file.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Diagnostic {
+    pub code: Code,
+    pub severity: Severity,
+    pub message: String,
+    pub span: Span,
+    /// Text shown under the underline (defaults to a short form of the message).
+    pub label: Option<String>,
+    pub help: Option<String>,
+    /// Other places worth showing, e.g. the first definition of a duplicate name.
+    pub related: Vec<(Span, String)>,
+}
+
+impl Diagnostic {
+    pub fn new(code: Code, span: Span, message: impl Into<String>) -> Self {
+        Diagnostic {
+            code,
+            severity: if code.is_warning() { Severity::Warning } else { Severity::Error },
+            message: message.into(),
+            span,
+            label: None,
+            help: None,
+            related: Vec::new(),
+        }
+    }
+    pub fn with_help(mut self, help: impl Into<String>) -> Self {
+        self.help = Some(help.into());
+        self
+    }
+    pub fn with_help_opt(mut self, help: Option<String>) -> Self {
+        self.help = help;
+        self
+    }
+    pub fn with_label(mut self, label: impl Into<String>) -> Self {
+        self.label = Some(label.into());
+        self
+    }
+    pub fn with_related(mut self, span: Span, text: impl Into<String>) -> Self {
+        self.related.push((span, text.into()));
+        self
+    }
+    pub fn is_error(&self) -> bool {
+        self.severity == Severity::Error
+    }
+}
+
+/// The closest candidate by edit distance, if it is close enough to be a
+/// plausible typo (case differences count as half an edit).
+pub fn closest<'a, I>(word: &str, candidates: I) -> Option<&'a str>
+where
+    I: IntoIterator<Item = &'a str>,
+{
+    let mut best: Option<(usize, &str)> = None;
+    for c in candidates {
+        if c == word {
+            continue;
+        }
+        let d =
+            if c.eq_ignore_ascii_case(word) { 0 } else { edit_distance(&word.to_lowercase(), &c.to_lowercase()) * 2 };
+        let limit = word.chars().count().max(c.chars().count()).div_ceil(2);
+        let limit = limit.clamp(1, 3) * 2;
+        if d <= limit && best.is_none_or(|(bd, _)| d < bd) {
+            best = Some((d, c));
+        }
+    }
+    best.map(|(_, c)| c)
+}
+
+/// Levenshtein distance counting a transposition of two neighbours as one edit.
+pub fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    let (n, m) = (a.len(), b.len());
+    let mut d = vec![vec![0usize; m + 1]; n + 1];
+    for (i, row) in d.iter_mut().enumerate() {
+        row[0] = i;
+    }
+    for (j, cell) in d[0].iter_mut().enumerate() {
+        *cell = j;
+    }
+    for i in 1..=n {
+        for j in 1..=m {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            let mut v = (d[i - 1][j] + 1).min(d[i][j - 1] + 1).min(d[i - 1][j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                v = v.min(d[i - 2][j - 2] + 1);
+            }
+            d[i][j] = v;
+        }
+    }
+    d[n][m]
+}
+
+/// 1-based line and column (in Unicode characters) of a byte offset.
+pub fn line_column(source: &str, offset: usize) -> (usize, usize) {
+    let mut offset = offset.min(source.len());
+    while !source.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    let before = &source[..offset];
+    let line = before.bytes().filter(|&b| b == b'\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let column = source[line_start..offset].chars().count() + 1;
+    (line, column)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn closest_finds_typos() {
+        let params = ["thickness", "rho", "E", "cp", "damp", "loss", "sublayers"];
+        assert_eq!(closest("thicknes", params), Some("thickness"));
+        assert_eq!(closest("dmap", params), Some("damp"));
+        assert_eq!(closest("e", params), Some("E"));
+        assert_eq!(closest("zzzzzz", params), None);
+    }
+
+    #[test]
+    fn columns_count_characters() {
+        let s = "# äö\nlayer µ x";
+        assert_eq!(line_column(s, 0), (1, 1));
+        assert_eq!(line_column(s, s.find('x').unwrap()), (2, 9));
+    }
+}

@@ -1,0 +1,377 @@
+//! The checked intermediate representation: what the solver consumes.
+//!
+//! Every value is in SI units, every name is resolved to an index, and every
+//! statement that can fail later (a singular frequency, a plugin fault) keeps an
+//! opaque [`SourceId`] so the front end can point back at the text. Nothing here
+//! knows about spans, files or diagnostics.
+
+use std::fmt;
+use std::sync::Arc;
+
+/// Opaque handle to the place in the source a statement came from. Only the front
+/// end that produced the model can turn it back into a span.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct SourceId(pub u32);
+
+/// A whole checked file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    pub tracks: Vec<Track>,
+    pub comparisons: Vec<Comparison>,
+}
+
+/// One `track NAME { … }` block: a chain of components from node 0 (top) to the
+/// rock floor (node N).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Track {
+    pub name: String,
+    pub source: SourceId,
+    pub grid: Grid,
+    pub bands: Bands,
+    /// The load spreading, if the track has a `spread` statement.
+    pub spread: Option<Spread>,
+    /// Components top to bottom; the last one is always a [`ComponentKind::Rock`].
+    pub components: Vec<Component>,
+    /// Node names, index 0 (top) … N (the rock floor). Slices of a layer with
+    /// `sublayers=n` add nodes named `NAME_1` … `NAME_{n-1}`.
+    pub nodes: Vec<String>,
+    pub loads: Vec<Load>,
+}
+
+impl Track {
+    /// The rock at the end of the chain.
+    pub fn rock(&self) -> (&Component, f64, f64, Coupling) {
+        let c = self.components.last().expect("a checked track ends with a rock");
+        match c.kind {
+            ComponentKind::Rock { rho, cp, coupling } => (c, rho, cp, coupling),
+            _ => unreachable!("a checked track ends with a rock"),
+        }
+    }
+}
+
+/// `spread angle=… length=… width=…` (or `area=…`, a square of that area).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Spread {
+    /// Spreading angle θ in radians, in [0, π/2).
+    pub angle: f64,
+    /// Footprint length L at depth 0, metres.
+    pub length: f64,
+    /// Footprint width B at depth 0, metres.
+    pub width: f64,
+    /// The statement stands just before `components[before_component]`: depth 0
+    /// is the node that is current there (the top node of that component).
+    pub before_component: usize,
+    pub source: SourceId,
+}
+
+impl Spread {
+    /// A(z) = (L + 2 z tanθ)(B + 2 z tanθ), SPEC §2.3.
+    pub fn area_at(&self, depth: f64) -> f64 {
+        let g = 2.0 * depth * self.angle.tan();
+        (self.length + g) * (self.width + g)
+    }
+}
+
+/// A component statement `KIND NAME key=value…`, values in SI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Component {
+    pub name: String,
+    pub source: SourceId,
+    /// Index of the node this component sits on (a `mass`) or starts at (its top).
+    pub node: usize,
+    pub kind: ComponentKind,
+}
+
+/// How a spring-like component's stiffness was given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Stiffness {
+    /// `k`: total stiffness, N/m.
+    Total(f64),
+    /// `s`: bed modulus, N/m³, multiplied by the area at the component.
+    PerArea(f64),
+}
+
+/// How a mat's mass was given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MatMass {
+    /// `rho`, kg/m³: mass = ρ · thickness · A.
+    Density(f64),
+    /// `mass`, kg (the default is 0: a massless double spring).
+    Total(f64),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Coupling {
+    /// The paper's partition: U_N = 0, then v = F / (ρ C A) (eq. 6–7).
+    Rigid,
+    /// iωρCA added to K_NN and all N+1 nodes solved (SPEC §2.4).
+    Dashpot,
+}
+
+/// The built-in kinds of SPEC §1.4, plus plugin kinds. Damping is always the
+/// damping ratio ξ (a `loss` factor η is stored as η/2).
+#[derive(Debug, Clone, PartialEq)]
+pub enum ComponentKind {
+    /// A lumped mass on the current node; adds no node.
+    Mass { mass: f64 },
+    /// Massless spring–damper between two nodes.
+    Spring { stiffness: Stiffness, damping: f64 },
+    /// A mass on the upper node on a spring to the next node (eq. 2).
+    MassSpring { mass: f64, k: f64, damping: f64 },
+    /// Resilient mat: spring–mass–spring (eq. 1).
+    Mat { thickness: f64, stiffness: Stiffness, mass: MatMass, damping: f64 },
+    /// Geolayer, a 1-D wave-equation rod (eq. 3), split in `sublayers` slices.
+    Layer { thickness: f64, rho: f64, e: f64, damping: f64, sublayers: u32 },
+    /// The tunnel floor that ends the chain.
+    Rock { rho: f64, cp: f64, coupling: Coupling },
+    /// A component kind provided by a plugin.
+    External(External),
+}
+
+impl ComponentKind {
+    /// Thickness through which depth (and spreading) advances.
+    pub fn thickness(&self) -> f64 {
+        match self {
+            ComponentKind::Mat { thickness, .. } | ComponentKind::Layer { thickness, .. } => *thickness,
+            ComponentKind::External(e) => e.thickness.unwrap_or(0.0),
+            _ => 0.0,
+        }
+    }
+
+    /// How many nodes this component adds below its top node.
+    pub fn added_nodes(&self) -> usize {
+        match self {
+            ComponentKind::Mass { .. } | ComponentKind::Rock { .. } => 0,
+            ComponentKind::Layer { sublayers, .. } => *sublayers as usize,
+            _ => 1,
+        }
+    }
+}
+
+/// A 2×2 complex dynamic stiffness as (re, im) pairs: K11, K12, K21, K22.
+pub type RawStiffness = [[f64; 2]; 4];
+
+/// What a plugin kind computes; implemented by the plugin host.
+pub trait ExternalStiffness: Send + Sync + fmt::Debug {
+    /// The plugin's name, for error messages.
+    fn plugin_name(&self) -> &str;
+    /// The kind's name, for error messages.
+    fn kind_name(&self) -> &str;
+    /// Fill the 2×2 dynamic stiffness for parameter values in SI (schema order),
+    /// angular frequency ω, area and depth at the component (NaN above a
+    /// `spread`). An `Err` carries the plugin's message.
+    fn stiffness(&self, values: &[f64], omega: f64, area: f64, depth: f64) -> Result<RawStiffness, String>;
+}
+
+/// A component of a plugin kind, with its parameter values in SI in the order of
+/// the kind's schema.
+#[derive(Debug, Clone)]
+pub struct External {
+    pub kind: Arc<dyn ExternalStiffness>,
+    pub values: Vec<f64>,
+    pub thickness: Option<f64>,
+}
+
+impl PartialEq for External {
+    fn eq(&self, other: &Self) -> bool {
+        self.kind.plugin_name() == other.kind.plugin_name()
+            && self.kind.kind_name() == other.kind.kind_name()
+            && self.values == other.values
+            && self.thickness == other.thickness
+    }
+}
+
+/// `load NAME AMPLITUDE [phase=…]`, resolved to its node.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Load {
+    /// Index of the component named in the statement.
+    pub component: usize,
+    /// The node the force acts on (the node the component sits on or starts at).
+    pub node: usize,
+    /// Amplitude in newtons, downward positive.
+    pub amplitude: f64,
+    /// Phase in radians: the force is amplitude · e^{i phase}.
+    pub phase: f64,
+    pub source: SourceId,
+}
+
+impl Load {
+    /// The complex force (re, im).
+    pub fn complex(&self) -> (f64, f64) {
+        (self.amplitude * self.phase.cos(), self.amplitude * self.phase.sin())
+    }
+}
+
+/// `compare T against R`, one entry per compared track.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Comparison {
+    pub track: usize,
+    pub reference: usize,
+    pub source: SourceId,
+}
+
+/// The frequency grid of a track, Hz.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Grid {
+    /// From `start` in equal steps up to and including `stop` (within a relative 1e-9).
+    Step { start: f64, stop: f64, step: f64 },
+    /// `n` points including both bounds, equally or geometrically (`log`) spaced.
+    Points { start: f64, stop: f64, n: usize, log: bool },
+}
+
+impl Default for Grid {
+    /// The default grid: 10 Hz to 500 Hz in 1 Hz steps.
+    fn default() -> Self {
+        Grid::Step { start: 10.0, stop: 500.0, step: 1.0 }
+    }
+}
+
+impl Grid {
+    /// Number of points of a step grid, or `None` if it is absurdly large.
+    pub fn step_count(start: f64, stop: f64, step: f64) -> Option<usize> {
+        let n = ((stop - start) / step * (1.0 + 1e-9)).floor() + 1.0;
+        (1.0..1e15).contains(&n).then_some(n as usize)
+    }
+
+    pub fn len(&self) -> usize {
+        match *self {
+            Grid::Step { start, stop, step } => Self::step_count(start, stop, step).unwrap_or(0),
+            Grid::Points { n, .. } => n,
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The i-th frequency in Hz.
+    pub fn frequency(&self, i: usize) -> f64 {
+        match *self {
+            Grid::Step { start, step, .. } => start + i as f64 * step,
+            Grid::Points { start, stop, n, log } => {
+                if i + 1 == n {
+                    stop
+                } else if log {
+                    start * (stop / start).powf(i as f64 / (n - 1) as f64)
+                } else {
+                    start + (stop - start) * i as f64 / (n - 1) as f64
+                }
+            }
+        }
+    }
+
+    pub fn frequencies(&self) -> Vec<f64> {
+        (0..self.len()).map(|i| self.frequency(i)).collect()
+    }
+}
+
+/// A range of third-octave bands, by band number n (exact centre 10^(n/10) Hz).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Bands {
+    pub first: i32,
+    pub last: i32,
+}
+
+impl Default for Bands {
+    /// 20 Hz … 315 Hz, the paper's range.
+    fn default() -> Self {
+        Bands { first: 13, last: 25 }
+    }
+}
+
+/// Nominal third-octave labels for one decade (IEC 61260 / ISO 266 preferred numbers).
+const NOMINAL_DECADE: [f64; 10] = [1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0];
+
+impl Bands {
+    /// Band numbers that may be named: 1 Hz (n = 0) … 20 kHz (n = 43).
+    pub const MIN_BAND: i32 = 0;
+    pub const MAX_BAND: i32 = 43;
+
+    pub fn numbers(&self) -> impl Iterator<Item = i32> {
+        self.first..=self.last
+    }
+
+    pub fn len(&self) -> usize {
+        (self.last - self.first + 1).max(0) as usize
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Exact centre frequency 10^(n/10) Hz.
+    pub fn centre(n: i32) -> f64 {
+        10f64.powf(n as f64 / 10.0)
+    }
+
+    /// Band edges centre·10^(∓1/20): a grid point f belongs to the band when
+    /// lower ≤ f < upper.
+    pub fn edges(n: i32) -> (f64, f64) {
+        let c = Self::centre(n);
+        (c * 10f64.powf(-0.05), c * 10f64.powf(0.05))
+    }
+
+    /// The nominal label (10, 12.5, 16, …, 31.5, …).
+    pub fn nominal(n: i32) -> f64 {
+        let decade = n.div_euclid(10);
+        let idx = n.rem_euclid(10) as usize;
+        NOMINAL_DECADE[idx] * 10f64.powi(decade)
+    }
+
+    /// The band whose nominal label or exact centre is `f` (within 2 %).
+    pub fn from_frequency(f: f64) -> Option<i32> {
+        if !(f.is_finite() && f > 0.0) {
+            return None;
+        }
+        let n = (10.0 * f.log10()).round() as i32;
+        if !(Self::MIN_BAND..=Self::MAX_BAND).contains(&n) {
+            return None;
+        }
+        let close = |x: f64| ((f - x) / x).abs() < 0.02;
+        (close(Self::nominal(n)) || close(Self::centre(n))).then_some(n)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_grid_has_491_points() {
+        let g = Grid::default();
+        assert_eq!(g.len(), 491);
+        assert_eq!(g.frequency(0), 10.0);
+        assert_eq!(g.frequency(490), 500.0);
+    }
+
+    #[test]
+    fn step_grid_includes_upper_bound_within_tolerance() {
+        assert_eq!(Grid::Step { start: 0.1, stop: 0.3, step: 0.1 }.len(), 3);
+        assert_eq!(Grid::Step { start: 10.0, stop: 15.5, step: 1.0 }.len(), 6);
+    }
+
+    #[test]
+    fn log_grid_is_geometric_and_ends_exactly() {
+        let g = Grid::Points { start: 10.0, stop: 1000.0, n: 3, log: true };
+        let f = g.frequencies();
+        assert!((f[1] - 100.0).abs() < 1e-9);
+        assert_eq!(f[2], 1000.0);
+    }
+
+    #[test]
+    fn band_labels() {
+        let labels: Vec<f64> = (10..=27).map(Bands::nominal).collect();
+        assert_eq!(
+            labels,
+            [
+                10.0, 12.5, 16.0, 20.0, 25.0, 31.5, 40.0, 50.0, 63.0, 80.0, 100.0, 125.0, 160.0, 200.0, 250.0, 315.0,
+                400.0, 500.0
+            ]
+        );
+        assert_eq!(Bands::from_frequency(315.0), Some(25));
+        assert_eq!(Bands::from_frequency(31.5), Some(15));
+        assert_eq!(Bands::from_frequency(30.0), None);
+        let (lo, hi) = Bands::edges(20);
+        assert!((lo - 89.125).abs() < 1e-3 && (hi - 112.20).abs() < 1e-2);
+    }
+}

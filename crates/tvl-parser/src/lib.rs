@@ -1,0 +1,51 @@
+//! The .tvl front end: text → syntax tree with spans → checked IR.
+//!
+//! This crate parses the language of SPEC §1 ([`syntax`]), checks units and
+//! dimensions ([`units`]), validates component parameters against the schemas
+//! of the kind [`registry`], and lowers a file to the [`ir::Model`] the solver
+//! consumes ([`check()`]). It reports every problem at once as [`Diagnostic`]s
+//! and renders them ([`render`]). It knows nothing of solving, and loads no
+//! library itself: plugin statements go through a caller's [`PluginHost`].
+
+pub mod check;
+pub mod diagnostic;
+pub mod ir;
+pub mod registry;
+pub mod render;
+pub mod syntax;
+pub mod units;
+
+pub use check::{check, Checked, PluginHost, Plugins, MAX_GRID_POINTS};
+pub use diagnostic::{Code, Diagnostic, Severity, Span};
+pub use registry::Registry;
+
+/// Check text that may not be UTF-8: invalid bytes are one `tvl::syntax`
+/// diagnostic at the first bad byte (the text is then checked no further).
+pub fn check_bytes(bytes: &[u8], registry: &Registry, plugins: Plugins<'_>) -> (String, Checked) {
+    match std::str::from_utf8(bytes) {
+        Ok(s) => (s.to_string(), check(s, registry, plugins)),
+        Err(e) => {
+            let at = e.valid_up_to();
+            let text = String::from_utf8_lossy(bytes).into_owned();
+            let bad = e.error_len().unwrap_or(1);
+            let d = Diagnostic::new(
+                Code::Syntax,
+                Span::new(at, at + text[at..].chars().next().map_or(0, char::len_utf8)),
+                format!("the file is not valid UTF-8 (byte 0x{:02x} at offset {at})", bytes[at]),
+            )
+            .with_label("invalid UTF-8")
+            .with_help(format!(
+                "save the file as UTF-8; {bad} byte{} here cannot be decoded",
+                if bad == 1 { "" } else { "s" }
+            ));
+            let checked = Checked {
+                model: None,
+                diagnostics: vec![d],
+                sources: Vec::new(),
+                tree: Default::default(),
+                registry: registry.clone(),
+            };
+            (text, checked)
+        }
+    }
+}

@@ -1,0 +1,117 @@
+//! Rendering diagnostics: human (miette's graphical report) and JSON (SPEC §3).
+
+use std::fmt;
+
+use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, NamedSource, SourceCode};
+use serde::Serialize;
+
+use crate::diagnostic::{line_column, Diagnostic, Severity};
+
+/// A diagnostic with its source, as miette wants it.
+struct Report<'a> {
+    diag: &'a Diagnostic,
+    source: NamedSource<String>,
+}
+
+impl fmt::Debug for Report<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.diag.message)
+    }
+}
+
+impl fmt::Display for Report<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.diag.message)
+    }
+}
+
+impl std::error::Error for Report<'_> {}
+
+impl miette::Diagnostic for Report<'_> {
+    fn code<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
+        Some(Box::new(self.diag.code.as_str()))
+    }
+    fn severity(&self) -> Option<miette::Severity> {
+        Some(match self.diag.severity {
+            Severity::Error => miette::Severity::Error,
+            Severity::Warning => miette::Severity::Warning,
+        })
+    }
+    fn help<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
+        self.diag.help.as_ref().map(|h| Box::new(h) as Box<dyn fmt::Display>)
+    }
+    fn source_code(&self) -> Option<&dyn SourceCode> {
+        Some(&self.source)
+    }
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
+        let primary = LabeledSpan::new_primary_with_span(self.diag.label.clone(), self.diag.span);
+        let related = self.diag.related.iter().map(|(s, t)| LabeledSpan::new_with_span(Some(t.clone()), *s));
+        Some(Box::new(std::iter::once(primary).chain(related)))
+    }
+}
+
+/// How to draw a human report.
+#[derive(Debug, Clone, Copy)]
+pub struct Style {
+    pub color: bool,
+    pub unicode: bool,
+    pub width: usize,
+}
+
+impl Style {
+    /// Fixed width, no colour: for snapshots and logs.
+    pub fn plain() -> Self {
+        Style { color: false, unicode: true, width: 100 }
+    }
+}
+
+/// Render one diagnostic as miette draws it: file, line and column, the source
+/// underlined, the message and the help.
+pub fn human(diag: &Diagnostic, file: &str, source: &str, style: Style) -> String {
+    let theme = match (style.unicode, style.color) {
+        (true, true) => GraphicalTheme::unicode(),
+        (true, false) => GraphicalTheme::unicode_nocolor(),
+        (false, true) => GraphicalTheme::ascii(),
+        (false, false) => GraphicalTheme::none(),
+    };
+    let handler = GraphicalReportHandler::new_themed(theme).with_width(style.width).with_context_lines(1);
+    let report = Report { diag, source: NamedSource::new(file, source.to_string()) };
+    let mut out = String::new();
+    if handler.render_report(&mut out, &report).is_err() {
+        out = format!("{}: {}\n", diag.code, diag.message);
+    }
+    out
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct JsonSpan {
+    pub offset: usize,
+    pub length: usize,
+}
+
+/// One entry of `tvl check --format json` (SPEC §3).
+#[derive(Debug, Clone, Serialize)]
+pub struct JsonDiagnostic {
+    pub code: String,
+    pub severity: Severity,
+    pub message: String,
+    pub file: String,
+    pub line: usize,
+    pub column: usize,
+    pub span: JsonSpan,
+    pub help: Option<String>,
+}
+
+pub fn json(diag: &Diagnostic, file: &str, source: &str) -> JsonDiagnostic {
+    let (line, column) = line_column(source, diag.span.start);
+    JsonDiagnostic {
+        code: diag.code.as_str().to_string(),
+        severity: diag.severity,
+        message: diag.message.clone(),
+        file: file.to_string(),
+        line,
+        column,
+        span: JsonSpan { offset: diag.span.start, length: diag.span.len() },
+        help: diag.help.clone(),
+    }
+}

@@ -1,0 +1,31 @@
+//! The frequency-domain solver of the 1-D wagon–track–tunnel chain (SPEC §2, the
+//! paper's §2): it turns a checked [`tvl_parser::ir::Model`] into numbers —
+//! element dynamic stiffnesses, load spreading, assembly of the tridiagonal
+//! dynamic stiffness, its solve by LU with partial pivoting at every frequency,
+//! floor force, velocity and acceleration, third-octave bands and insertion
+//! losses. It knows nothing of text: errors point back at statements only through
+//! the IR's opaque [`SourceId`](tvl_parser::ir::SourceId)s.
+//!
+//! [`solve_model`] does everything. For large grids, or to stream, build a
+//! [`Plan`] once per track and call [`Plan::solve_at`] (or [`Plan::floor_at`])
+//! per frequency with one reused [`Work`]; nothing allocates per frequency.
+
+pub mod bands;
+pub mod element;
+pub mod error;
+pub mod plan;
+pub mod solution;
+pub mod spreading;
+pub mod tridiagonal;
+
+pub use num_complex::Complex64;
+
+pub use bands::{BandLayout, FORCE_REFERENCE, VELOCITY_REFERENCE};
+pub use element::{DynamicStiffness, Element, ElementError, ExternalElement, Rod};
+pub use error::SolveError;
+pub use plan::{Assembled, Floor, FrequencyResult, Plan, PlacedElement, Work};
+pub use solution::{
+    compare, solve_model, solve_model_with, solve_track, solve_track_with, ComparisonBands, ComparisonSolution,
+    FloorSpectra, ModelSolution, NodeSolution, SolveOptions, TrackBands, TrackSolution,
+};
+pub use spreading::Geometry;

@@ -1,0 +1,484 @@
+//! A track prepared for solving: per-element constants computed once, the
+//! frequency-independent part of the tridiagonal dynamic stiffness folded into
+//! arrays, and a per-frequency [`Plan::solve_at`] that assembles and solves
+//! (SPEC §2.4) without allocating.
+
+use num_complex::Complex64;
+use tvl_parser::ir::{ComponentKind, Coupling, MatMass, SourceId, Stiffness, Track};
+
+use crate::element::{damped, mat_stiffness, DynamicStiffness, Element, ExternalElement, Rod};
+use crate::error::SolveError;
+use crate::spreading::Geometry;
+use crate::tridiagonal::{self, LuWork};
+
+const ZERO: Complex64 = Complex64 { re: 0.0, im: 0.0 };
+const I: Complex64 = Complex64 { re: 0.0, im: 1.0 };
+
+/// An element placed in the chain: it joins node `top` and node `top + 1`.
+#[derive(Debug, Clone)]
+pub struct PlacedElement {
+    pub top: usize,
+    pub element: Element,
+    /// Index of the component it comes from (a layer with `sublayers = n` gives n
+    /// elements with the same component).
+    pub component: usize,
+    pub source: SourceId,
+}
+
+/// The slices of one layer: one rod (equal slices of one material), one area per
+/// slice. Their stiffness per area is computed once per frequency.
+#[derive(Debug, Clone)]
+struct LayerGroup {
+    top: usize,
+    rod: Rod,
+    /// Area of each slice (at its mid-depth).
+    slice_area: Vec<f64>,
+    /// Sum of the areas of the slices meeting at each of the group's nodes.
+    node_area: Vec<f64>,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct MatLink {
+    top: usize,
+    ki: Complex64,
+    mass: f64,
+}
+
+/// The floor quantities at one frequency.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Floor {
+    /// F_floor, the force the chain puts into the rock, N.
+    pub force: Complex64,
+    /// v_t, the floor velocity, m/s.
+    pub velocity: Complex64,
+    /// a_t = iω v_t, m/s².
+    pub acceleration: Complex64,
+}
+
+/// What a solve at one frequency gives; the displacements borrow the [`Work`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrequencyResult<'w> {
+    /// Complex displacement of every node 0 … N, m (U_N = 0 on a rigid floor).
+    pub displacement: &'w [Complex64],
+    pub floor: Floor,
+}
+
+/// The assembled system at one frequency (for inspection and cross-checks).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Assembled<'w> {
+    /// Diagonal of K, nodes 0 … N (with iωρCA on K_NN for a dashpot floor).
+    pub diag: &'w [Complex64],
+    /// Off-diagonal of K: `off[j]` = K_{j,j+1} = K_{j+1,j}.
+    pub off: &'w [Complex64],
+    /// The load vector Q, nodes 0 … N.
+    pub loads: &'w [Complex64],
+    /// Number of unknown nodes: N for a rigid floor (U_N = 0), N + 1 for a dashpot.
+    pub unknowns: usize,
+}
+
+/// Work vectors for [`Plan::solve_at`]: allocate once per track (and per
+/// thread) with [`Plan::work`], reuse at every frequency.
+#[derive(Debug, Clone)]
+pub struct Work {
+    diag: Vec<Complex64>,
+    off: Vec<Complex64>,
+    x: Vec<Complex64>,
+    lu: LuWork,
+}
+
+/// A track ready to solve at any frequency.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    track: String,
+    source: SourceId,
+    node_names: Vec<String>,
+    geometry: Geometry,
+    footprint: f64,
+    coupling: Coupling,
+    rock: SourceId,
+    /// ρ_t C_t A_t, N·s/m.
+    rock_impedance: f64,
+    elements: Vec<PlacedElement>,
+    node_mass: Vec<f64>,
+    loads: Vec<Complex64>,
+    // The frequency-independent part: K(ω) = diag0 + ω² diag2 on the diagonal
+    // and off0 off it, for springs, mass–springs and masses.
+    diag0: Vec<Complex64>,
+    diag2: Vec<f64>,
+    off0: Vec<Complex64>,
+    layers: Vec<LayerGroup>,
+    mats: Vec<MatLink>,
+    /// Indices into `elements` of the plugin elements.
+    externals: Vec<usize>,
+}
+
+impl Plan {
+    /// Prepares a checked track: geometry, element constants, folded arrays.
+    pub fn new(track: &Track) -> Result<Plan, SolveError> {
+        let geometry = Geometry::of(track)?;
+        let n = track.nodes.len();
+        let name = || track.name.clone();
+        let needs_spread = |source| SolveError::NeedsSpread { track: name(), component: source };
+        let mut elements = Vec::new();
+        let mut node_mass = vec![0.0; n];
+        let mut layers = Vec::new();
+        let mut mats = Vec::new();
+        let mut externals = Vec::new();
+        let mut rock = None;
+        for (ci, c) in track.components.iter().enumerate() {
+            let top_depth = geometry.component_depth[ci];
+            let area_at = |z: Option<f64>| z.and_then(|z| geometry.area_at(z));
+            let place = |element| PlacedElement { top: c.node, element, component: ci, source: c.source };
+            match &c.kind {
+                ComponentKind::Mass { mass } => node_mass[c.node] += mass,
+                ComponentKind::Spring { stiffness, damping } => {
+                    let k = match *stiffness {
+                        Stiffness::Total(k) => k,
+                        Stiffness::PerArea(s) => s * area_at(top_depth).ok_or_else(|| needs_spread(c.source))?,
+                    };
+                    elements.push(place(Element::Spring { k: damped(k, *damping) }));
+                }
+                ComponentKind::MassSpring { mass, k, damping } => {
+                    elements.push(place(Element::MassSpring { k: damped(*k, *damping), mass: *mass }));
+                }
+                ComponentKind::Mat { thickness, stiffness, mass, damping } => {
+                    let mid_area = area_at(top_depth.map(|z| z + 0.5 * thickness));
+                    let k_static = match *stiffness {
+                        Stiffness::Total(k) => k,
+                        Stiffness::PerArea(s) => s * mid_area.ok_or_else(|| needs_spread(c.source))?,
+                    };
+                    let m = match *mass {
+                        MatMass::Total(m) => m,
+                        MatMass::Density(rho) => rho * thickness * mid_area.ok_or_else(|| needs_spread(c.source))?,
+                    };
+                    let ki = 2.0 * damped(k_static, *damping);
+                    mats.push(MatLink { top: c.node, ki, mass: m });
+                    elements.push(place(Element::Mat { ki, mass: m }));
+                }
+                ComponentKind::Layer { thickness, rho, e, damping, sublayers } => {
+                    let z0 = top_depth.ok_or_else(|| needs_spread(c.source))?;
+                    let ns = (*sublayers).max(1) as usize;
+                    let h = thickness / ns as f64;
+                    let rod = Rod::new(h, *rho, *e, *damping);
+                    let mut slice_area = Vec::with_capacity(ns);
+                    for i in 0..ns {
+                        let a = area_at(Some(z0 + (i as f64 + 0.5) * h)).ok_or_else(|| needs_spread(c.source))?;
+                        slice_area.push(a);
+                        elements.push(PlacedElement {
+                            top: c.node + i,
+                            element: Element::Layer { rod, area: a },
+                            component: ci,
+                            source: c.source,
+                        });
+                    }
+                    let mut node_area = vec![0.0; ns + 1];
+                    for (i, a) in slice_area.iter().enumerate() {
+                        node_area[i] += a;
+                        node_area[i + 1] += a;
+                    }
+                    layers.push(LayerGroup { top: c.node, rod, slice_area, node_area });
+                }
+                ComponentKind::Rock { rho, cp, coupling } => rock = Some((c.source, *rho, *cp, *coupling)),
+                ComponentKind::External(x) => {
+                    let depth = top_depth.map(|z| z + 0.5 * x.thickness.unwrap_or(0.0));
+                    let area = area_at(depth).unwrap_or(f64::NAN);
+                    externals.push(elements.len());
+                    elements.push(place(Element::External(ExternalElement {
+                        kind: x.kind.clone(),
+                        values: x.values.clone(),
+                        area,
+                        depth: depth.unwrap_or(f64::NAN),
+                    })));
+                }
+            }
+        }
+        let Some((rock, rho_t, cp_t, coupling)) = rock else {
+            return Err(SolveError::InvalidModel { track: name(), message: "the chain does not end with a rock".into() });
+        };
+        let footprint = geometry.footprint.ok_or(SolveError::NoFootprint { track: name(), source: track.source })?;
+
+        let mut loads = vec![ZERO; n];
+        for l in &track.loads {
+            if l.node >= n {
+                return Err(SolveError::InvalidModel {
+                    track: name(),
+                    message: format!("a load acts on node {} of {n}", l.node),
+                });
+            }
+            let (re, im) = l.complex();
+            loads[l.node] += Complex64::new(re, im);
+        }
+
+        let mut diag0 = vec![ZERO; n];
+        let mut diag2: Vec<f64> = node_mass.iter().map(|m| -m).collect();
+        let mut off0 = vec![ZERO; n.saturating_sub(1)];
+        for e in &elements {
+            if e.top + 1 >= n {
+                return Err(SolveError::InvalidModel {
+                    track: name(),
+                    message: format!("an element starts at node {} of {n}", e.top),
+                });
+            }
+            if let Some((k0, m2)) = e.element.polynomial() {
+                diag0[e.top] += k0[0][0];
+                diag0[e.top + 1] += k0[1][1];
+                off0[e.top] += k0[0][1];
+                diag2[e.top] += m2[0];
+                diag2[e.top + 1] += m2[1];
+            }
+        }
+
+        Ok(Plan {
+            track: name(),
+            source: track.source,
+            node_names: track.nodes.clone(),
+            geometry,
+            footprint,
+            coupling,
+            rock,
+            rock_impedance: rho_t * cp_t * footprint,
+            elements,
+            node_mass,
+            loads,
+            diag0,
+            diag2,
+            off0,
+            layers,
+            mats,
+            externals,
+        })
+    }
+
+    /// Fresh work vectors for this plan.
+    pub fn work(&self) -> Work {
+        let n = self.len();
+        Work {
+            diag: vec![ZERO; n],
+            off: vec![ZERO; n.saturating_sub(1)],
+            x: vec![ZERO; n],
+            lu: LuWork::new(n),
+        }
+    }
+
+    /// Number of nodes, N + 1.
+    #[allow(clippy::len_without_is_empty)]
+    pub fn len(&self) -> usize {
+        self.node_names.len()
+    }
+
+    pub fn track_name(&self) -> &str {
+        &self.track
+    }
+
+    pub fn node_names(&self) -> &[String] {
+        &self.node_names
+    }
+
+    /// Per-node depths and areas.
+    pub fn geometry(&self) -> &Geometry {
+        &self.geometry
+    }
+
+    /// The footprint A_t, m².
+    pub fn footprint(&self) -> f64 {
+        self.footprint
+    }
+
+    pub fn coupling(&self) -> Coupling {
+        self.coupling
+    }
+
+    /// ρ_t C_t A_t, N·s/m.
+    pub fn rock_impedance(&self) -> f64 {
+        self.rock_impedance
+    }
+
+    /// The rock statement.
+    pub fn rock_source(&self) -> SourceId {
+        self.rock
+    }
+
+    /// Every two-node element, top to bottom.
+    pub fn elements(&self) -> &[PlacedElement] {
+        &self.elements
+    }
+
+    /// The lumped `mass` on each node, kg.
+    pub fn node_masses(&self) -> &[f64] {
+        &self.node_mass
+    }
+
+    /// The load vector Q (frequency independent), N.
+    pub fn loads(&self) -> &[Complex64] {
+        &self.loads
+    }
+
+    /// Assembles K(ω) into `work` and returns it (no solve).
+    pub fn assemble<'w>(&'w self, omega: f64, work: &'w mut Work) -> Result<Assembled<'w>, SolveError> {
+        self.assemble_into(omega, omega / std::f64::consts::TAU, work)?;
+        Ok(Assembled {
+            diag: &work.diag,
+            off: &work.off,
+            loads: &self.loads,
+            unknowns: self.unknowns(),
+        })
+    }
+
+    fn unknowns(&self) -> usize {
+        match self.coupling {
+            Coupling::Rigid => self.len() - 1,
+            Coupling::Dashpot => self.len(),
+        }
+    }
+
+    /// Solves at angular frequency `omega` (rad/s): every node's displacement and
+    /// the floor's force, velocity and acceleration. Does not allocate.
+    pub fn solve_at<'w>(&self, omega: f64, work: &'w mut Work) -> Result<FrequencyResult<'w>, SolveError> {
+        self.solve_at_hz(omega, omega / std::f64::consts::TAU, work)
+    }
+
+    /// As [`Plan::solve_at`], with the frequency in Hz that errors should name.
+    pub(crate) fn solve_at_hz<'w>(
+        &self,
+        omega: f64,
+        hz: f64,
+        work: &'w mut Work,
+    ) -> Result<FrequencyResult<'w>, SolveError> {
+        self.assemble_into(omega, hz, work)?;
+        let n = self.len();
+        let singular = || SolveError::Singular { track: self.track.clone(), frequency_hz: hz, source: self.source };
+        let floor = match self.coupling {
+            Coupling::Rigid => {
+                let m = n - 1;
+                work.x[..m].copy_from_slice(&self.loads[..m]);
+                tridiagonal::solve(&work.diag[..m], &work.off, &mut work.x[..m], &mut work.lu).map_err(|_| singular())?;
+                work.x[m] = ZERO;
+                let force = if m == 0 { self.loads[0] } else { self.loads[m] - work.off[m - 1] * work.x[m - 1] };
+                self.rigid_floor(omega, force)
+            }
+            Coupling::Dashpot => {
+                work.x.copy_from_slice(&self.loads);
+                tridiagonal::solve(&work.diag, &work.off, &mut work.x, &mut work.lu).map_err(|_| singular())?;
+                self.dashpot_floor(omega, work.x[n - 1])
+            }
+        };
+        let check: f64 = work.x.iter().map(|u| u.re + u.im).sum::<f64>() + floor.force.re + floor.force.im;
+        if !check.is_finite() {
+            return Err(singular());
+        }
+        Ok(FrequencyResult { displacement: &work.x, floor })
+    }
+
+    /// Only the floor quantities at `omega`: the same pivoted elimination without
+    /// back substitution (a rigid floor needs only U_{N−1}, a dashpot only U_N).
+    pub fn floor_at(&self, omega: f64, work: &mut Work) -> Result<Floor, SolveError> {
+        self.floor_at_hz(omega, omega / std::f64::consts::TAU, work)
+    }
+
+    pub(crate) fn floor_at_hz(&self, omega: f64, hz: f64, work: &mut Work) -> Result<Floor, SolveError> {
+        self.assemble_into(omega, hz, work)?;
+        let n = self.len();
+        let singular = || SolveError::Singular { track: self.track.clone(), frequency_hz: hz, source: self.source };
+        let floor = match self.coupling {
+            Coupling::Rigid => {
+                let m = n - 1;
+                let force = if m == 0 {
+                    self.loads[0]
+                } else {
+                    let u = tridiagonal::solve_last(&work.diag[..m], &work.off, &self.loads[..m])
+                        .map_err(|_| singular())?;
+                    self.loads[m] - work.off[m - 1] * u
+                };
+                self.rigid_floor(omega, force)
+            }
+            Coupling::Dashpot => {
+                let u = tridiagonal::solve_last(&work.diag, &work.off, &self.loads).map_err(|_| singular())?;
+                self.dashpot_floor(omega, u)
+            }
+        };
+        if !(floor.force.re + floor.force.im + floor.velocity.re + floor.velocity.im).is_finite() {
+            return Err(singular());
+        }
+        Ok(floor)
+    }
+
+    #[inline]
+    fn rigid_floor(&self, omega: f64, force: Complex64) -> Floor {
+        let velocity = force / self.rock_impedance;
+        Floor { force, velocity, acceleration: I * omega * velocity }
+    }
+
+    #[inline]
+    fn dashpot_floor(&self, omega: f64, u_n: Complex64) -> Floor {
+        let velocity = I * omega * u_n;
+        Floor { force: self.rock_impedance * velocity, velocity, acceleration: I * omega * velocity }
+    }
+
+    /// K(ω) into `work.diag` / `work.off`.
+    fn assemble_into(&self, omega: f64, hz: f64, work: &mut Work) -> Result<(), SolveError> {
+        let w2 = omega * omega;
+        let (diag, off) = (&mut work.diag[..], &mut work.off[..]);
+        for ((d, d0), d2) in diag.iter_mut().zip(&self.diag0).zip(&self.diag2) {
+            *d = Complex64::new(d0.re + w2 * d2, d0.im);
+        }
+        off.copy_from_slice(&self.off0);
+        for g in &self.layers {
+            let (p, q) = g.rod.stiffness_per_area(omega);
+            for (o, a) in off[g.top..].iter_mut().zip(&g.slice_area) {
+                *o = q * *a;
+            }
+            for (d, a) in diag[g.top..].iter_mut().zip(&g.node_area) {
+                *d += p * *a;
+            }
+        }
+        for m in &self.mats {
+            let (k11, k12) = mat_stiffness(m.ki, m.mass, omega);
+            diag[m.top] += k11;
+            diag[m.top + 1] += k11;
+            off[m.top] = k12;
+        }
+        for &i in &self.externals {
+            let e = &self.elements[i];
+            let Element::External(x) = &e.element else { unreachable!("externals index plugin elements") };
+            let k = x.stiffness(omega).map_err(|err| SolveError::Plugin {
+                track: self.track.clone(),
+                plugin: x.kind.plugin_name().to_string(),
+                kind: x.kind.kind_name().to_string(),
+                component: e.source,
+                frequency_hz: hz,
+                message: err.to_string(),
+            })?;
+            stamp(diag, off, e.top, &k);
+        }
+        if self.coupling == Coupling::Dashpot {
+            diag[diag.len() - 1] += I * (omega * self.rock_impedance);
+        }
+        let check: f64 = diag.iter().chain(off.iter()).map(|k| k.re + k.im).sum();
+        if !check.is_finite() {
+            return Err(self.non_finite(omega, hz));
+        }
+        Ok(())
+    }
+
+    /// The singular-system error for a non-finite K: names the first element
+    /// whose stiffness is not finite (an undamped element at its own resonance).
+    #[cold]
+    fn non_finite(&self, omega: f64, hz: f64) -> SolveError {
+        let source = self
+            .elements
+            .iter()
+            .find(|e| match e.element.stiffness(omega) {
+                Ok(k) => k.iter().flatten().any(|v| !(v.re.is_finite() && v.im.is_finite())),
+                Err(_) => false,
+            })
+            .map_or(self.source, |e| e.source);
+        SolveError::Singular { track: self.track.clone(), frequency_hz: hz, source }
+    }
+}
+
+#[inline]
+fn stamp(diag: &mut [Complex64], off: &mut [Complex64], top: usize, k: &DynamicStiffness) {
+    diag[top] += k[0][0];
+    diag[top + 1] += k[1][1];
+    off[top] += k[0][1];
+}

@@ -1,0 +1,296 @@
+//! Whole-track and whole-model solves (SPEC §2.5): spectra of every node and of
+//! the floor, band levels, and insertion losses of the comparisons.
+
+use std::num::NonZeroUsize;
+
+use num_complex::Complex64;
+use tvl_parser::ir::{Comparison, Model, SourceId, Track};
+
+use crate::bands::{level_db, BandLayout, FORCE_REFERENCE, VELOCITY_REFERENCE};
+use crate::error::SolveError;
+use crate::plan::Plan;
+
+/// How to run a solve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SolveOptions {
+    /// Threads to split the frequency grid over (results do not depend on it).
+    pub threads: NonZeroUsize,
+}
+
+impl Default for SolveOptions {
+    /// As many threads as the machine offers.
+    fn default() -> Self {
+        SolveOptions { threads: std::thread::available_parallelism().unwrap_or(NonZeroUsize::MIN) }
+    }
+}
+
+/// Below this many frequencies per thread a solve stays on one thread.
+const POINTS_PER_THREAD: usize = 2048;
+
+/// One node's results.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NodeSolution {
+    pub name: String,
+    /// Depth below the `spread`, m (`None` above it).
+    pub depth_m: Option<f64>,
+    /// A(depth), m² (`None` above the `spread`).
+    pub area_m2: Option<f64>,
+    /// U at each frequency, m (velocity iωU and acceleration −ω²U follow).
+    pub displacement: Vec<Complex64>,
+}
+
+/// The floor spectra.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct FloorSpectra {
+    /// F_floor, N.
+    pub force: Vec<Complex64>,
+    /// v_t, m/s.
+    pub velocity: Vec<Complex64>,
+    /// a_t, m/s².
+    pub acceleration: Vec<Complex64>,
+}
+
+/// Band summary of a track's floor.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackBands {
+    pub layout: BandLayout,
+    /// Band RMS of |F_floor|, N.
+    pub floor_force_rms: Vec<f64>,
+    /// Band RMS of |v_t|, m/s.
+    pub floor_velocity_rms: Vec<f64>,
+    /// Band RMS of |a_t|, m/s².
+    pub floor_acceleration_rms: Vec<f64>,
+    /// Force level, dB re 1 N.
+    pub floor_force_db: Vec<f64>,
+    /// Velocity level, dB re 1e-9 m/s.
+    pub floor_velocity_db: Vec<f64>,
+}
+
+/// Everything a track's solve produces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackSolution {
+    pub name: String,
+    pub source: SourceId,
+    pub frequency_hz: Vec<f64>,
+    /// A_t, m².
+    pub footprint_area_m2: f64,
+    /// Nodes 0 (top) … N (the rock floor).
+    pub nodes: Vec<NodeSolution>,
+    pub floor: FloorSpectra,
+    pub bands: TrackBands,
+}
+
+/// Band insertion losses of a comparison.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ComparisonBands {
+    pub layout: BandLayout,
+    /// 20 lg(bandRMS|F_R| / bandRMS|F_T|), dB.
+    pub il_force_db: Vec<f64>,
+    /// 20 lg(bandRMS|a_R| / bandRMS|a_T|), dB.
+    pub il_acceleration_db: Vec<f64>,
+}
+
+/// Insertion loss of track T against reference R (`compare T against R`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ComparisonSolution {
+    /// Index of T in [`ModelSolution::tracks`].
+    pub track: usize,
+    /// Index of R.
+    pub reference: usize,
+    pub source: SourceId,
+    /// IL_F = 20 lg|F_R / F_T| at each frequency, dB.
+    pub il_force_db: Vec<f64>,
+    /// IL_a = 20 lg|a_R / a_T| at each frequency, dB.
+    pub il_acceleration_db: Vec<f64>,
+    /// On T's bands.
+    pub bands: ComparisonBands,
+}
+
+/// A whole model solved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelSolution {
+    pub tracks: Vec<TrackSolution>,
+    pub comparisons: Vec<ComparisonSolution>,
+}
+
+/// Solves one track over its grid with the default options.
+pub fn solve_track(track: &Track) -> Result<TrackSolution, SolveError> {
+    solve_track_with(track, SolveOptions::default())
+}
+
+/// Solves one track over its grid.
+pub fn solve_track_with(track: &Track, options: SolveOptions) -> Result<TrackSolution, SolveError> {
+    let plan = Plan::new(track)?;
+    let frequency_hz = track.grid.frequencies();
+    let layout = BandLayout::new(&track.bands, &frequency_hz).map_err(|band| SolveError::EmptyBand {
+        track: track.name.clone(),
+        band,
+        nominal_hz: tvl_parser::ir::Bands::nominal(band),
+        source: track.source,
+    })?;
+    let nf = frequency_hz.len();
+    let z = Complex64::new(0.0, 0.0);
+    let mut displacement: Vec<Vec<Complex64>> = (0..plan.len()).map(|_| vec![z; nf]).collect();
+    let mut floor =
+        FloorSpectra { force: vec![z; nf], velocity: vec![z; nf], acceleration: vec![z; nf] };
+    {
+        let out = Outputs {
+            nodes: displacement.iter_mut().map(|d| &mut d[..]).collect(),
+            force: &mut floor.force,
+            velocity: &mut floor.velocity,
+            acceleration: &mut floor.acceleration,
+        };
+        let threads = options.threads.get().min(nf / POINTS_PER_THREAD).max(1);
+        fill_parallel(&plan, &frequency_hz, out, threads)?;
+    }
+    let geometry = plan.geometry();
+    let nodes = displacement
+        .into_iter()
+        .enumerate()
+        .map(|(j, displacement)| NodeSolution {
+            name: plan.node_names()[j].clone(),
+            depth_m: geometry.node_depth[j],
+            area_m2: geometry.node_area[j],
+            displacement,
+        })
+        .collect();
+    let floor_force_rms = layout.rms(&floor.force);
+    let floor_velocity_rms = layout.rms(&floor.velocity);
+    let floor_acceleration_rms = layout.rms(&floor.acceleration);
+    let bands = TrackBands {
+        floor_force_db: floor_force_rms.iter().map(|&x| level_db(x, FORCE_REFERENCE)).collect(),
+        floor_velocity_db: floor_velocity_rms.iter().map(|&x| level_db(x, VELOCITY_REFERENCE)).collect(),
+        floor_force_rms,
+        floor_velocity_rms,
+        floor_acceleration_rms,
+        layout,
+    };
+    Ok(TrackSolution {
+        name: track.name.clone(),
+        source: track.source,
+        frequency_hz,
+        footprint_area_m2: plan.footprint(),
+        nodes,
+        floor,
+        bands,
+    })
+}
+
+/// Mutable views of the result arrays over a range of frequencies.
+struct Outputs<'a> {
+    nodes: Vec<&'a mut [Complex64]>,
+    force: &'a mut [Complex64],
+    velocity: &'a mut [Complex64],
+    acceleration: &'a mut [Complex64],
+}
+
+impl<'a> Outputs<'a> {
+    fn split_at(self, k: usize) -> (Outputs<'a>, Outputs<'a>) {
+        let (mut a, mut b) = (Vec::with_capacity(self.nodes.len()), Vec::with_capacity(self.nodes.len()));
+        for n in self.nodes {
+            let (x, y) = n.split_at_mut(k);
+            a.push(x);
+            b.push(y);
+        }
+        let (fa, fb) = self.force.split_at_mut(k);
+        let (va, vb) = self.velocity.split_at_mut(k);
+        let (aa, ab) = self.acceleration.split_at_mut(k);
+        (
+            Outputs { nodes: a, force: fa, velocity: va, acceleration: aa },
+            Outputs { nodes: b, force: fb, velocity: vb, acceleration: ab },
+        )
+    }
+}
+
+fn fill_parallel(plan: &Plan, hz: &[f64], out: Outputs<'_>, threads: usize) -> Result<(), SolveError> {
+    if threads <= 1 {
+        return fill(plan, hz, out);
+    }
+    let chunk = hz.len().div_ceil(threads);
+    let mut parts = Vec::with_capacity(threads);
+    let (mut rest, mut rest_hz) = (out, hz);
+    while rest_hz.len() > chunk {
+        let (a, b) = rest.split_at(chunk);
+        parts.push((a, &rest_hz[..chunk]));
+        rest = b;
+        rest_hz = &rest_hz[chunk..];
+    }
+    parts.push((rest, rest_hz));
+    let results: Vec<Result<(), SolveError>> = std::thread::scope(|s| {
+        let handles: Vec<_> = parts.into_iter().map(|(o, f)| s.spawn(move || fill(plan, f, o))).collect();
+        handles.into_iter().map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))).collect()
+    });
+    // The error at the lowest frequency wins, whatever the thread count.
+    results.into_iter().collect()
+}
+
+fn fill(plan: &Plan, hz: &[f64], mut out: Outputs<'_>) -> Result<(), SolveError> {
+    let mut work = plan.work();
+    for (i, &f) in hz.iter().enumerate() {
+        let omega = std::f64::consts::TAU * f;
+        let r = plan.solve_at_hz(omega, f, &mut work)?;
+        for (node, u) in out.nodes.iter_mut().zip(r.displacement) {
+            node[i] = *u;
+        }
+        out.force[i] = r.floor.force;
+        out.velocity[i] = r.floor.velocity;
+        out.acceleration[i] = r.floor.acceleration;
+    }
+    Ok(())
+}
+
+/// Solves every track and every comparison of a model with the default options.
+pub fn solve_model(model: &Model) -> Result<ModelSolution, SolveError> {
+    solve_model_with(model, SolveOptions::default())
+}
+
+/// Solves every track and every comparison of a model.
+pub fn solve_model_with(model: &Model, options: SolveOptions) -> Result<ModelSolution, SolveError> {
+    let tracks = model
+        .tracks
+        .iter()
+        .map(|t| solve_track_with(t, options))
+        .collect::<Result<Vec<_>, _>>()?;
+    let comparisons = model
+        .comparisons
+        .iter()
+        .map(|c| compare(&tracks, c))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(ModelSolution { tracks, comparisons })
+}
+
+/// Insertion loss of `tracks[c.track]` against `tracks[c.reference]`.
+pub fn compare(tracks: &[TrackSolution], c: &Comparison) -> Result<ComparisonSolution, SolveError> {
+    let invalid = |message: String| SolveError::InvalidModel { track: String::new(), message };
+    let t = tracks.get(c.track).ok_or_else(|| invalid(format!("comparison names track {}", c.track)))?;
+    let r = tracks.get(c.reference).ok_or_else(|| invalid(format!("comparison names track {}", c.reference)))?;
+    let same_grid = t.frequency_hz.len() == r.frequency_hz.len()
+        && t.frequency_hz.iter().zip(&r.frequency_hz).all(|(a, b)| (a - b).abs() <= 1e-9 * a.abs().max(b.abs()));
+    if !same_grid {
+        return Err(SolveError::GridMismatch { track: t.name.clone(), reference: r.name.clone(), source: c.source });
+    }
+    let il = |x: &[Complex64], y: &[Complex64]| -> Vec<f64> {
+        x.iter().zip(y).map(|(xr, xt)| 20.0 * (xr.norm() / xt.norm()).log10()).collect()
+    };
+    let layout = t.bands.layout.clone();
+    let band_il = |rr: &[f64], rt: &[f64]| -> Vec<f64> {
+        rr.iter().zip(rt).map(|(a, b)| 20.0 * (a / b).log10()).collect()
+    };
+    let (r_force, r_acc) = if r.bands.layout == layout {
+        (r.bands.floor_force_rms.clone(), r.bands.floor_acceleration_rms.clone())
+    } else {
+        (layout.rms(&r.floor.force), layout.rms(&r.floor.acceleration))
+    };
+    Ok(ComparisonSolution {
+        track: c.track,
+        reference: c.reference,
+        source: c.source,
+        il_force_db: il(&r.floor.force, &t.floor.force),
+        il_acceleration_db: il(&r.floor.acceleration, &t.floor.acceleration),
+        bands: ComparisonBands {
+            il_force_db: band_il(&r_force, &t.bands.floor_force_rms),
+            il_acceleration_db: band_il(&r_acc, &t.bands.floor_acceleration_rms),
+            layout,
+        },
+    })
+}
