@@ -44,7 +44,13 @@ pub fn run(args: &CheckArgs, env: &crate::Env) -> u8 {
                 files::report(&src, diags);
                 let errors = diags.iter().filter(|d| d.is_error()).count();
                 let warnings = diags.len() - errors;
-                if errors == 0 {
+                if errors == 0 && src.checked.model.is_none() {
+                    println!(
+                        "{}: no errors in what could be checked — components of plugin kinds were not checked{}",
+                        src.name,
+                        if warnings > 0 { format!(" ({warnings} warning{})", plural(warnings)) } else { String::new() }
+                    );
+                } else if errors == 0 {
                     let model = src.checked.model.as_ref();
                     let tracks = model.map_or(0, |m| m.tracks.len());
                     let cmps = model.map_or(0, |m| m.comparisons.len());

@@ -5,9 +5,10 @@
 mod check;
 mod files;
 mod output;
+mod plugins;
 mod solve;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -25,6 +26,18 @@ use tvl_parser::{Plugins, Registry};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Load component kinds from this plugin library (repeatable). Plugins
+    /// are also loaded by `plugin "path"` statements, resolved relative to the
+    /// .tvl file and then along TVL_PLUGIN_PATH.
+    #[arg(long = "plugin", global = true, value_name = "PATH")]
+    plugins: Vec<PathBuf>,
+    /// Load no plugin library at all; components of plugin kinds get a warning
+    /// and are not checked.
+    #[arg(long, global = true)]
+    no_plugins: bool,
+    /// Say which plugin libraries were loaded, from where.
+    #[arg(long, short, global = true)]
+    verbose: bool,
 }
 
 const EXAMPLES: &str = "Examples:
@@ -51,22 +64,43 @@ enum Command {
 /// What every command shares: the registry of kinds and how plugins load.
 pub struct Env {
     pub registry: Registry,
+    pub no_plugins: bool,
+    pub verbose: bool,
 }
 
 impl Env {
-    fn new() -> Self {
-        Env { registry: Registry::builtin() }
+    /// The built-in kinds plus those of every `--plugin` library.
+    fn new(cli: &Cli) -> Result<Self, String> {
+        let mut registry = Registry::builtin();
+        if !cli.no_plugins {
+            for p in &cli.plugins {
+                plugins::load_into(p, &mut registry, cli.verbose)
+                    .map_err(|e| format!("cannot load plugin `{}`: {e}", p.display()))?;
+            }
+        }
+        Ok(Env { registry, no_plugins: cli.no_plugins, verbose: cli.verbose })
     }
 
-    /// Read and check a file.
+    /// Read and check a file, loading the plugins it names.
     pub fn load(&self, path: &Path) -> Result<files::Source, String> {
-        files::load(path, &self.registry, Plugins::Unsupported)
+        if self.no_plugins {
+            return files::load(path, &self.registry, Plugins::Skip { reason: "--no-plugins was given" });
+        }
+        let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let mut host = plugins::FileHost { base, verbose: self.verbose };
+        files::load(path, &self.registry, Plugins::Load(&mut host))
     }
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let env = Env::new();
+    let env = match Env::new(&cli) {
+        Ok(env) => env,
+        Err(msg) => {
+            eprintln!("tvl: {msg}");
+            return ExitCode::from(2);
+        }
+    };
     let code = match cli.command {
         Command::Check(args) => check::run(&args, &env),
         Command::Solve(args) => solve::run(&args, &env),
