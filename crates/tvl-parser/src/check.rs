@@ -66,6 +66,10 @@ pub fn check(source: &str, registry: &Registry, plugins: Plugins<'_>) -> Checked
     let model = lower(&tree, &registry, &mut cx);
     diags.append(&mut cx.diags);
     diags.sort_by_key(|d| (d.span.start, d.span.end));
+    // A top-level statement is checked once per track that uses it (e.g. the
+    // bands against each track's grid): say each thing once.
+    let mut seen = std::collections::HashSet::new();
+    diags.retain(|d| seen.insert((d.code, d.span, d.message.clone())));
     let has_err = diags.iter().any(Diagnostic::is_error);
     let model = if has_err || cx.unloaded_kinds { None } else { model };
     Checked { model, diagnostics: diags, sources: cx.sources, tree, registry }
@@ -151,6 +155,7 @@ fn lower(tree: &SyntaxTree, registry: &Registry, cx: &mut Cx) -> Option<ir::Mode
                                 s.span,
                                 "the `tvl` version line must be the first statement",
                             )
+                            .with_label("not the first statement")
                             .with_help("move `tvl 1` to the top of the file"),
                         );
                     } else if number.text != "1" {
@@ -385,10 +390,17 @@ fn eval_quantity(
             Err(e) => {
                 let start = u.span.start + e.offset.min(u.text.len());
                 let end = (start + e.len.max(1)).min(u.span.end);
+                let unknown = e.message.starts_with("unknown unit");
+                let help = match expected {
+                    ParamType::Quantity(want) if unknown => {
+                        unit_for_dimension(&u.text, *want, pname, e.help.as_deref()).or(e.help)
+                    }
+                    _ => e.help,
+                };
                 cx.push(
                     Diagnostic::new(Code::Unit, Span::new(start, end), e.message)
-                        .with_label("unit")
-                        .with_help_opt(e.help),
+                        .with_label(if unknown { "unknown unit" } else { "bad unit" })
+                        .with_help_opt(help),
                 );
                 return None;
             }
@@ -399,14 +411,16 @@ fn eval_quantity(
         match expected {
             ParamType::Quantity(want) if *want == found => {}
             ParamType::Quantity(want) => {
-                let eg = want.example_units().first().map(|u| format!(" (e.g. {u})")).unwrap_or_default();
-                let help = param.map(|p| {
-                    let units = want.example_units();
-                    if units.is_empty() {
-                        format!("`{pname}` is the {}: write it as a plain number", p.doc)
-                    } else {
-                        format!("`{pname}` is the {}: write it in {}", p.doc, or_list(units))
-                    }
+                let eg = typical_unit(*want).map(|u| format!(" (e.g. {u})")).unwrap_or_default();
+                let units = want.example_units();
+                let what = match param {
+                    Some(p) => format!("`{pname}` is the {}", p.doc),
+                    None => subject(pname, *want),
+                };
+                let help = Some(if units.is_empty() {
+                    format!("{what}: write it as a plain number")
+                } else {
+                    format!("{what}: write it in {}", or_list(units))
                 });
                 cx.push(
                     Diagnostic::new(
@@ -441,11 +455,46 @@ fn eval_quantity(
     if !v.is_finite() {
         cx.push(
             Diagnostic::new(Code::Range, q.span, format!("`{}` overflows when converted to SI", q.span_text_hint()))
+                .with_label("overflows")
                 .with_help("numbers must be finite 64-bit values in SI"),
         );
         return None;
     }
     Some(v)
+}
+
+/// What a value without a parameter schema is, for help lines: "a load is a
+/// force", "the bounds of a range are frequencies".
+fn subject(what: &str, dim: Dimension) -> String {
+    match what {
+        "load" => format!("a load is {}", dim.describe()),
+        "frequency" | "band" => "each bound of the range is a frequency".into(),
+        other => format!("`{other}` is {}", dim.describe()),
+    }
+}
+
+/// A better help for an unknown unit, knowing the dimension wanted: the
+/// closest unit of that dimension (`300kgs` for a mass → `kg`, not `kg*s`), or
+/// the units of that dimension when none is close. `None` keeps the unit
+/// parser's own help, when it already names that unit.
+fn unit_for_dimension(text: &str, want: Dimension, pname: &str, help: Option<&str>) -> Option<String> {
+    let units = want.example_units();
+    if units.is_empty() {
+        return None;
+    }
+    let n = text.chars().count();
+    let best = units
+        .iter()
+        .map(|u| (*u, crate::diagnostic::edit_distance(text, u)))
+        .filter(|&(_, d)| d <= 2 && d < n)
+        .min_by_key(|&(_, d)| d);
+    let what = subject(pname, want);
+    match best {
+        Some((u, _)) if help.is_some_and(|h| h.contains(&format!("`{u}`"))) => None,
+        Some((u, _)) => Some(format!("did you mean `{u}`? {what}")),
+        None if help.is_some_and(|h| h.starts_with("did you mean")) => None,
+        None => Some(format!("{what}: write it in {}", or_list(units))),
+    }
 }
 
 trait SpanTextHint {
@@ -486,21 +535,65 @@ impl Values {
 
 /// Check `key=value` options against a schema. `owner` names the statement in
 /// messages (e.g. "`layer ballast`"); `at` is where a missing parameter is
-/// reported. `flags` are the bare words the statement accepts.
-fn validate(schema: &KindSchema, opts: &[Opt], owner: &str, at: Span, flags: &[&str], cx: &mut Cx) -> Values {
+/// reported. `flags` are the bare words the statement accepts. `lead` is the
+/// quantity standing before the options, if any (a load's amplitude, the top
+/// of a frequency range), so that `1 kN` is reported as a unit set apart.
+fn validate(
+    schema: &KindSchema,
+    opts: &[Opt],
+    owner: &str,
+    at: Span,
+    flags: &[&str],
+    lead: Option<&Quantity>,
+    cx: &mut Cx,
+) -> Values {
     let n = schema.params.len();
     let mut values: Vec<Option<f64>> = vec![None; n];
     let mut given: Vec<Option<Span>> = vec![None; n];
     let mut complete = true;
+    // Parameters an unknown key was taken for (`thicknes` → `thickness`): their
+    // "missing" error would only repeat the did-you-mean.
+    let mut suggested: Vec<&str> = Vec::new();
+    let mut before: Option<&Quantity> = lead;
     for opt in opts {
         let key = &opt.key.text;
+        let prev = std::mem::replace(
+            &mut before,
+            match &opt.value {
+                Some(Value::Quantity(q)) => Some(q),
+                _ => None,
+            },
+        );
         let Some(idx) = schema.param_index(key) else {
             if opt.value.is_none() && flags.contains(&key.as_str()) {
                 continue;
             }
+            // `thickness=0.3 m`: a unit set apart from its number.
+            if let (None, Some(q)) = (&opt.value, prev.filter(|q| q.unit.is_none())) {
+                if units::parse_unit(key).is_ok() {
+                    cx.push(
+                        Diagnostic::new(
+                            Code::Syntax,
+                            opt.key.span,
+                            format!("the unit `{key}` stands apart from its number"),
+                        )
+                        .with_label("unit after a space")
+                        .with_related(q.span, "its number")
+                        .with_help(format!(
+                            "write `{}{key}`: a quantity has no space between number and unit",
+                            q.number
+                        )),
+                    );
+                    complete = false;
+                    continue;
+                }
+            }
             let names: Vec<&str> = schema.params.iter().map(|p| p.name.as_str()).chain(flags.iter().copied()).collect();
             let help = match closest(key, names.iter().copied()) {
-                Some(c) => format!("did you mean `{c}`?"),
+                Some(c) => {
+                    suggested.extend(schema.params.iter().map(|p| p.name.as_str()).find(|n| *n == c));
+                    format!("did you mean `{c}`?")
+                }
                 None => format!("{owner} takes {}", list(names)),
             };
             cx.push(
@@ -568,7 +661,7 @@ fn validate(schema: &KindSchema, opts: &[Opt], owner: &str, at: Span, flags: &[&
                 .with_label(format!("conflicts with `{na}`"))
                 .with_related(given[a].unwrap_or(at), format!("`{na}` given here"))
                 .with_help(format!(
-                    "`{na}` is the {} and `{nb}` the {}: they say the same thing two ways",
+                    "they say the same thing two ways; keep one. `{na}` is the {}; `{nb}` is the {}",
                     schema.params[a].doc, schema.params[b].doc
                 )),
             );
@@ -577,7 +670,9 @@ fn validate(schema: &KindSchema, opts: &[Opt], owner: &str, at: Span, flags: &[&
             let set = &alt.sets[*si];
             for p in set {
                 let i = schema.param_index(p).expect("schema: alternative names a parameter");
-                if given[i].is_none() {
+                if given[i].is_none() && suggested.contains(&p.as_str()) {
+                    complete = false;
+                } else if given[i].is_none() {
                     let with: Vec<&str> = g.iter().map(|&j| schema.params[j].name.as_str()).collect();
                     cx.push(
                         Diagnostic::new(
@@ -591,6 +686,8 @@ fn validate(schema: &KindSchema, opts: &[Opt], owner: &str, at: Span, flags: &[&
                     complete = false;
                 }
             }
+        } else if alt.required && alt.sets.iter().flatten().any(|p| suggested.contains(&p.as_str())) {
+            complete = false;
         } else if alt.required {
             let opts: Vec<String> =
                 alt.sets.iter().map(|s| s.iter().map(|p| format!("`{p}`")).collect::<Vec<_>>().join(" and ")).collect();
@@ -613,6 +710,7 @@ fn validate(schema: &KindSchema, opts: &[Opt], owner: &str, at: Span, flags: &[&
         }
         match p.default {
             Some(d) => values[i] = Some(d),
+            None if suggested.contains(&p.name.as_str()) => complete = false,
             None => {
                 cx.push(
                     Diagnostic::new(Code::MissingParam, at, format!("{owner} needs `{}`", p.name))
@@ -634,10 +732,27 @@ fn validate(schema: &KindSchema, opts: &[Opt], owner: &str, at: Span, flags: &[&
     Values { values, given, complete }
 }
 
+/// The unit a practising engineer writes a quantity of this dimension in:
+/// "expected a pressure (e.g. MPa)".
+fn typical_unit(d: Dimension) -> Option<&'static str> {
+    let u = if d == Dimension::PRESSURE {
+        "MPa"
+    } else if d == Dimension::STIFFNESS {
+        "MN/m"
+    } else if d == Dimension::BED_MODULUS {
+        "MN/m3"
+    } else if d == Dimension::FORCE {
+        "kN"
+    } else {
+        return d.example_units().first().copied();
+    };
+    Some(u)
+}
+
 fn example_for(p: &ParamSchema) -> String {
     let v = match &p.ty {
         ParamType::Quantity(d) => {
-            let u = d.example_units().first().copied().unwrap_or("");
+            let u = typical_unit(*d).unwrap_or("");
             let num = match p.name.as_str() {
                 "thickness" => "0.3",
                 "damp" => "10",
@@ -649,14 +764,11 @@ fn example_for(p: &ParamSchema) -> String {
                 "s" => "20",
                 "mass" => "1500",
                 "f0" => "3",
+                "length" => "2.6",
+                "width" => "0.3",
+                "area" => "0.78",
+                "step" => "1",
                 _ => "1",
-            };
-            let u = match (p.name.as_str(), u) {
-                ("E", _) => "MPa",
-                ("k", _) => "MN/m",
-                ("s", _) => "MN/m3",
-                ("rho", _) => "kg/m3",
-                (_, u) => u,
             };
             format!("{num}{u}")
         }
@@ -700,7 +812,12 @@ fn eval_value(value: &Value, p: &ParamSchema, cx: &mut Cx) -> Option<f64> {
                     other.span(),
                     format!("`{}` takes a word: one of {}", p.name, list(words.iter().map(String::as_str).collect())),
                 )
-                .with_label("expected a word"),
+                .with_label("expected a word")
+                .with_help(format!(
+                    "write e.g. `{}={}`",
+                    p.name,
+                    words.first().map_or("", String::as_str)
+                )),
             );
             None
         }
@@ -713,7 +830,8 @@ fn eval_value(value: &Value, p: &ParamSchema, cx: &mut Cx) -> Option<f64> {
                         q.span,
                         format!("`{}` must be a whole number, found {}", p.name, short(v)),
                     )
-                    .with_label("not whole"),
+                    .with_label("not whole")
+                    .with_help(format!("`{}` is a count, e.g. `{}`", p.name, example_for(p))),
                 );
                 return None;
             }
@@ -769,7 +887,7 @@ fn check_range(p: &ParamSchema, v: f64, value: &Value, cx: &mut Cx) -> bool {
         } else if bare && dim == Some(Dimension::ANGLE) {
             format!("a bare angle is in radians: write `{}={}deg` for degrees", p.name, short(v))
         } else {
-            format!("`{}` ({}) must be {cond}", p.name, p.doc)
+            format!("`{}` is the {}; it must be {cond}", p.name, p.doc)
         };
         cx.push(
             Diagnostic::new(
@@ -804,7 +922,7 @@ fn lower_grid(range: &RangeAst, options: &[Opt], registry: &Registry, cx: &mut C
     let lo = quantity_of(&range.from, "frequency", Dimension::FREQUENCY, cx);
     let hi = quantity_of(&range.to, "frequency", Dimension::FREQUENCY, cx);
     let schema = registry.frequency_schema();
-    let vals = validate(schema, options, "`frequency`", range.span, &["log"], cx);
+    let vals = validate(schema, options, "`frequency`", range.span, &["log"], Some(&range.to), cx);
     let log = options.iter().find(|o| o.key.text == "log" && o.value.is_none());
     let (lo, hi) = (lo?, hi?);
     let mut ok = vals.complete;
@@ -815,7 +933,8 @@ fn lower_grid(range: &RangeAst, options: &[Opt], registry: &Registry, cx: &mut C
                 range.from.span,
                 format!("frequencies must be > 0 Hz, found {}", format_value(lo, Some(Dimension::FREQUENCY))),
             )
-            .with_label("not positive"),
+            .with_label("not positive")
+            .with_help(format!("start the grid above 0 Hz, e.g. `1Hz..{}`", range.to.span_text_hint())),
         );
         ok = false;
     }
@@ -923,39 +1042,55 @@ fn lower_bands(kind: &Ident, range: &RangeAst, cx: &mut Cx) -> Option<Bands> {
     if b < a {
         cx.push(
             Diagnostic::new(Code::Range, range.to.span, "the upper band must not be below the lower")
-                .with_label("below the lower band"),
+                .with_label("below the lower band")
+                .with_help(format!(
+                    "write the range low to high, e.g. `{}..{}`",
+                    range.to.span_text_hint(),
+                    range.from.span_text_hint()
+                )),
         );
         return None;
     }
     Some(Bands { first: a, last: b })
 }
 
-/// Every band must hold at least one grid point.
-fn check_bands_cover(grid: &Grid, bands: &Bands, span: Span, cx: &mut Cx) -> bool {
+/// Every band must hold at least one grid point. One diagnostic names all the
+/// empty bands, at `span` (the `bands` statement, else the grid's).
+fn check_bands_cover(grid: &Grid, bands: &Bands, span: Span, grid_span: Option<Span>, cx: &mut Cx) -> bool {
     let f = grid.frequencies();
-    let mut ok = true;
-    for n in bands.numbers() {
-        let (lo, hi) = Bands::edges(n);
-        let i = f.partition_point(|&x| x < lo);
-        if i >= f.len() || f[i] >= hi {
-            cx.push(
-                Diagnostic::new(
-                    Code::Frequency,
-                    span,
-                    format!(
-                        "the {} Hz band ({:.1}–{:.1} Hz) holds no point of the frequency grid",
-                        short(Bands::nominal(n)),
-                        lo,
-                        hi
-                    ),
-                )
-                .with_label("empty band")
-                .with_help("widen or refine the `frequency` grid, or narrow the `bands` range"),
-            );
-            ok = false;
+    let empty: Vec<i32> = bands
+        .numbers()
+        .filter(|&n| {
+            let (lo, hi) = Bands::edges(n);
+            let i = f.partition_point(|&x| x < lo);
+            i >= f.len() || f[i] >= hi
+        })
+        .collect();
+    let message = match empty.as_slice() {
+        [] => return true,
+        [n] => {
+            let (lo, hi) = Bands::edges(*n);
+            format!(
+                "the {} Hz band ({:.1}–{:.1} Hz) holds no point of the frequency grid",
+                short(Bands::nominal(*n)),
+                lo,
+                hi
+            )
         }
+        [init @ .., last] => format!(
+            "the {} and {} Hz bands hold no point of the frequency grid",
+            init.iter().map(|&n| short(Bands::nominal(n))).collect::<Vec<_>>().join(", "),
+            short(Bands::nominal(*last))
+        ),
+    };
+    let mut d = Diagnostic::new(Code::Frequency, span, message)
+        .with_label(if empty.len() == 1 { "empty band" } else { "empty bands" })
+        .with_help("widen or refine the `frequency` grid, or narrow the `bands` range");
+    if let Some(g) = grid_span.filter(|g| *g != span) {
+        d = d.with_related(g, "the grid");
     }
-    ok
+    cx.push(d);
+    false
 }
 
 // ---------------------------------------------------------------------------
@@ -980,6 +1115,13 @@ fn lower_track(
     let mut components: Vec<(ir::Component, Span, Span)> = Vec::new(); // (component, name span, stmt span)
     let mut load_stmts: Vec<&Stmt> = Vec::new();
     let mut comp_names: HashMap<String, Span> = HashMap::new();
+    // Components that were written but could not be lowered (unknown kind, bad
+    // parameters): loads on them, and checks of where the nodes fall, would
+    // only repeat their errors.
+    let mut failed: Vec<&str> = block.broken_names.iter().map(String::as_str).collect();
+    // Whether a broken line (a syntax error) stands before `span`: the missing
+    // `spread` may be on it.
+    let broken_before = |span: Span| block.broken.iter().any(|b| b.start < span.start);
 
     for item in &block.body {
         let s = match item {
@@ -1019,7 +1161,7 @@ fn lower_track(
                 }
                 spread_span = Some(s.span);
                 let schema = registry.spread_schema();
-                let v = validate(schema, options, "`spread`", s.span, &[], cx);
+                let v = validate(schema, options, "`spread`", s.span, &[], None, cx);
                 if !v.complete {
                     ok = false;
                     continue;
@@ -1047,6 +1189,7 @@ fn lower_track(
                             .with_label("not checked"),
                         );
                         cx.unloaded_kinds = true;
+                        failed.push(&name.text);
                         continue;
                     }
                     let cands: Vec<&str> = registry.kind_names().chain(syntax::KEYWORDS.iter().copied()).collect();
@@ -1063,6 +1206,7 @@ fn lower_track(
                         .with_label("unknown kind")
                         .with_help(help),
                     );
+                    failed.push(&name.text);
                     ok = false;
                     continue;
                 };
@@ -1083,14 +1227,15 @@ fn lower_track(
                 }
                 let owner = format!("`{} {}`", kind.text, name.text);
                 let at = kind.span.join(name.span);
-                let v = validate(schema, params, &owner, at, &[], cx);
+                let v = validate(schema, params, &owner, at, &[], None, cx);
                 // Spread needed?
                 let needs = match &schema.needs_spread {
                     NeedsSpread::Never => false,
                     NeedsSpread::Always => true,
                     NeedsSpread::When(ps) => ps.iter().any(|p| v.given(schema, p)),
                 };
-                if needs && spread.is_none() {
+                // A `spread` that stands but did not check has its own error.
+                if needs && spread_span.is_none() && !broken_before(s.span) {
                     cx.push(
                         Diagnostic::new(Code::Structure, at, format!("{owner} needs the load spreading, but no `spread` stands before it"))
                             .with_label("area unknown here")
@@ -1099,10 +1244,12 @@ fn lower_track(
                     ok = false;
                 }
                 if !v.complete {
+                    failed.push(&name.text);
                     ok = false;
                     continue;
                 }
                 let Some(ck) = build_kind(schema, &v, cx, at) else {
+                    failed.push(&name.text);
                     ok = false;
                     continue;
                 };
@@ -1124,7 +1271,7 @@ fn lower_track(
             }
             StmtKind::Compare { .. } => {
                 cx.push(
-                    Diagnostic::new(Code::Structure, s.span, "`compare` stands outside the tracks")
+                    Diagnostic::new(Code::Structure, s.span, "`compare` stands inside a track")
                         .with_label("inside a track")
                         .with_help("move `compare A against B` below the track blocks"),
                 );
@@ -1137,7 +1284,8 @@ fn lower_track(
                         s.span,
                         "this statement belongs at the top of the file, not inside a track",
                     )
-                    .with_label("inside a track"),
+                    .with_label("inside a track")
+                    .with_help("move it above the first `track`"),
                 );
                 ok = false;
             }
@@ -1147,6 +1295,9 @@ fn lower_track(
     // Structure: non-empty, exactly one rock, last.
     let n_rock = components.iter().filter(|(c, _, _)| matches!(c.kind, ComponentKind::Rock { .. })).count();
     if block.body.iter().all(|i| !matches!(i, Item::Stmt(Stmt { kind: StmtKind::Component { .. }, .. }))) {
+        if !block.broken.is_empty() {
+            return None;
+        }
         cx.push(
             Diagnostic::new(Code::Structure, header_span, format!("track `{track_name}` is empty"))
                 .with_label("no components")
@@ -1158,7 +1309,7 @@ fn lower_track(
         return None;
     }
     if n_rock == 0 {
-        if ok {
+        if ok && block.broken.is_empty() {
             cx.push(
                 Diagnostic::new(Code::Structure, header_span, format!("track `{track_name}` has no `rock`"))
                     .with_label("never reaches the rock")
@@ -1167,21 +1318,31 @@ fn lower_track(
         }
         return None;
     }
+    // Whether the chain of components is whole and in order, so that the
+    // nodes loads fall on are the ones the file describes.
+    let mut chain_ok = failed.is_empty();
     let mut seen_rock: Option<Span> = None;
     for (c, name_span, stmt_span) in &components {
         if let Some(rock_span) = seen_rock {
-            let msg = if matches!(c.kind, ComponentKind::Rock { .. }) {
-                format!("track `{track_name}` has a second `rock`")
+            let (msg, help) = if matches!(c.kind, ComponentKind::Rock { .. }) {
+                (
+                    format!("track `{track_name}` has a second `rock`"),
+                    "a track has exactly one `rock`, its last component: remove one".to_string(),
+                )
             } else {
-                format!("`{}` stands below the `rock`", c.name)
+                (
+                    format!("`{}` stands below the `rock`", c.name),
+                    format!("the `rock` (the tunnel floor) ends the track: move `{}` above it", c.name),
+                )
             };
             cx.push(
                 Diagnostic::new(Code::Structure, *stmt_span, msg)
                     .with_label("after the rock")
                     .with_related(rock_span, "the rock")
-                    .with_help("the `rock` is the last component of a track, and there is one"),
+                    .with_help(help),
             );
             ok = false;
+            chain_ok = false;
             break;
         }
         if matches!(c.kind, ComponentKind::Rock { .. }) {
@@ -1200,7 +1361,7 @@ fn lower_track(
     };
     if ok {
         let span = bspan.or(gspan).unwrap_or(header_span);
-        ok &= check_bands_cover(&grid, &bands, span, cx);
+        ok &= check_bands_cover(&grid, &bands, span, gspan, cx);
     }
 
     // Nodes.
@@ -1252,7 +1413,7 @@ fn lower_track(
             continue;
         };
         let amp = eval_quantity(amplitude, "load", None, &ParamType::Quantity(Dimension::FORCE), cx);
-        let v = validate(load_schema, options, "`load`", s.span, &[], cx);
+        let v = validate(load_schema, options, "`load`", s.span, &[], Some(amplitude), cx);
         let found = components.iter().position(|(c, _, _)| c.name == target.text);
         let node = match found {
             Some(ci) => Some((ci, components[ci].0.node)),
@@ -1261,6 +1422,11 @@ fn lower_track(
                 (ci, ni)
             }),
         };
+        if node.is_none() && failed.contains(&target.text.as_str()) {
+            // The component has its own error.
+            ok = false;
+            continue;
+        }
         let Some((ci, node)) = node else {
             let help =
                 closest(&target.text, nodes.iter().map(String::as_str).chain(comp_names.keys().map(String::as_str)))
@@ -1283,7 +1449,7 @@ fn lower_track(
             ok = false;
             continue;
         };
-        if node + 1 == nodes.len() && coupling == Some(Coupling::Rigid) {
+        if chain_ok && node + 1 == nodes.len() && coupling == Some(Coupling::Rigid) {
             cx.push(
                 Diagnostic::new(
                     Code::Structure,
@@ -1304,7 +1470,7 @@ fn lower_track(
         let src = cx.source(s.span);
         loads.push(ir::Load { component: ci, node, amplitude: amp, phase, source: src });
     }
-    if ok && loads.is_empty() {
+    if ok && loads.is_empty() && block.broken.is_empty() {
         cx.push(
             Diagnostic::new(Code::Structure, header_span, format!("track `{track_name}` has no load"))
                 .with_label("nothing excites this track")

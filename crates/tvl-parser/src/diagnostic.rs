@@ -228,15 +228,23 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
     d[n][m]
 }
 
-/// 1-based line and column (in Unicode characters) of a byte offset.
+/// 1-based line and column (in Unicode characters) of a byte offset. Lines
+/// end at `\n`, `\r\n` or a lone `\r`, as the parser and miette count them.
 pub fn line_column(source: &str, offset: usize) -> (usize, usize) {
     let mut offset = offset.min(source.len());
     while !source.is_char_boundary(offset) {
         offset -= 1;
     }
-    let before = &source[..offset];
-    let line = before.bytes().filter(|&b| b == b'\n').count() + 1;
-    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let before = &source.as_bytes()[..offset];
+    let mut line = 1;
+    let mut line_start = 0;
+    for (i, &b) in before.iter().enumerate() {
+        let lone_cr = b == b'\r' && source.as_bytes().get(i + 1) != Some(&b'\n');
+        if b == b'\n' || lone_cr {
+            line += 1;
+            line_start = i + 1;
+        }
+    }
     let column = source[line_start..offset].chars().count() + 1;
     (line, column)
 }
@@ -259,5 +267,15 @@ mod tests {
         let s = "# äö\nlayer µ x";
         assert_eq!(line_column(s, 0), (1, 1));
         assert_eq!(line_column(s, s.find('x').unwrap()), (2, 9));
+    }
+
+    #[test]
+    fn lines_end_at_crlf_and_lone_cr() {
+        let s = "a\r\nb\rc\nd";
+        assert_eq!(line_column(s, s.find('b').unwrap()), (2, 1));
+        assert_eq!(line_column(s, s.find('c').unwrap()), (3, 1));
+        assert_eq!(line_column(s, s.find('d').unwrap()), (4, 1));
+        // An offset on the `\n` of a `\r\n` is still on the line it ends.
+        assert_eq!(line_column(s, 2), (1, 3));
     }
 }

@@ -2,7 +2,10 @@
 
 use std::fmt;
 
-use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, NamedSource, SourceCode};
+use miette::{
+    GraphicalReportHandler, GraphicalTheme, LabeledSpan, MietteError, MietteSpanContents, SourceCode, SourceSpan,
+    SpanContents,
+};
 use serde::Serialize;
 
 use crate::diagnostic::{line_column, Diagnostic, Severity};
@@ -10,7 +13,42 @@ use crate::diagnostic::{line_column, Diagnostic, Severity};
 /// A diagnostic with its source, as miette wants it.
 struct Report<'a> {
     diag: &'a Diagnostic,
-    source: NamedSource<String>,
+    source: Source,
+}
+
+/// The named source text. miette 7 counts the column of the `file:line:col`
+/// header in bytes; SPEC §1.5 wants characters (as [`line_column`] counts), so
+/// this source hands miette the character column.
+struct Source {
+    name: String,
+    text: String,
+}
+
+impl SourceCode for Source {
+    fn read_span<'a>(
+        &'a self,
+        span: &SourceSpan,
+        context_lines_before: usize,
+        context_lines_after: usize,
+    ) -> Result<Box<dyn SpanContents<'a> + 'a>, MietteError> {
+        let inner = self.text.read_span(span, context_lines_before, context_lines_after)?;
+        // miette gives a non-zero column only for the span's own line (no
+        // context before); that is the one to recount.
+        let column = if inner.column() == 0 {
+            0
+        } else {
+            let (_, col) = line_column(&self.text, span.offset());
+            col - 1
+        };
+        Ok(Box::new(MietteSpanContents::new_named(
+            self.name.clone(),
+            inner.data(),
+            *inner.span(),
+            inner.line(),
+            column,
+            inner.line_count(),
+        )))
+    }
 }
 
 impl fmt::Debug for Report<'_> {
@@ -75,10 +113,26 @@ pub fn human(diag: &Diagnostic, file: &str, source: &str, style: Style) -> Strin
         (false, false) => GraphicalTheme::none(),
     };
     let handler = GraphicalReportHandler::new_themed(theme).with_width(style.width).with_context_lines(1);
-    let report = Report { diag, source: NamedSource::new(file, source.to_string()) };
+    // miette draws a lone `\r` (old Mac line ends) as part of the line; the
+    // parser and `line_column` end a line there. The same byte as `\n` keeps
+    // every span valid.
+    let text = lone_cr_to_lf(source);
+    let report = Report { diag, source: Source { name: file.to_string(), text } };
     let mut out = String::new();
     if handler.render_report(&mut out, &report).is_err() {
         out = format!("{}: {}\n", diag.code, diag.message);
+    }
+    out
+}
+
+fn lone_cr_to_lf(source: &str) -> String {
+    if !source.contains('\r') {
+        return source.to_string();
+    }
+    let bytes = source.as_bytes();
+    let mut out = String::with_capacity(source.len());
+    for (i, c) in source.char_indices() {
+        out.push(if c == '\r' && bytes.get(i + 1) != Some(&b'\n') { '\n' } else { c });
     }
     out
 }

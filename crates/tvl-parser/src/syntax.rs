@@ -92,6 +92,14 @@ pub struct TrackBlock {
     pub header: Span,
     pub body: Vec<Item>,
     pub close: Option<Span>,
+    /// The lines of the block (its header included) that did not parse. Checks
+    /// of what is missing (no component, no rock, no load, no `spread` before a
+    /// component) are skipped where a broken line may hold the missing piece:
+    /// its syntax error says enough.
+    pub broken: Vec<Span>,
+    /// The names broken component lines seem to give (their second word), so
+    /// that a `load` on one is not also an unknown name.
+    pub broken_names: Vec<String>,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -197,8 +205,11 @@ pub fn parse(source: &str) -> (SyntaxTree, Vec<Diagnostic>) {
     #[allow(clippy::large_enum_variant)]
     enum Event {
         Stmt(Stmt),
-        Open(Option<Ident>, Span),
+        /// Name, header span, whether the header line parsed.
+        Open(Option<Ident>, Span, bool),
         Close(Span),
+        /// A line that did not parse, and the component name it seems to give.
+        Broken(Span, Option<String>),
     }
     let mut events = Vec::new();
     for line in lines {
@@ -230,23 +241,51 @@ pub fn parse(source: &str) -> (SyntaxTree, Vec<Diagnostic>) {
                     Rule::close => events.push(Event::Close(span_of(&stmt, b))),
                     Rule::track => {
                         let name = stmt.clone().into_inner().find(|p| p.as_rule() == Rule::ident).map(|p| ident(&p, b));
-                        events.push(Event::Open(name, span_of(&stmt, b)));
+                        if let Some(n) = &name {
+                            reserved_name(n, "a track", &mut diags);
+                        }
+                        events.push(Event::Open(name, span_of(&stmt, b), true));
                     }
-                    _ => events.push(Event::Stmt(build_stmt(stmt, b))),
+                    _ => {
+                        let stmt = build_stmt(stmt, b);
+                        for (n, what) in names_in(&stmt) {
+                            reserved_name(n, what, &mut diags);
+                        }
+                        events.push(Event::Stmt(stmt));
+                    }
                 }
             }
             Err(e) => {
-                diags.push(syntax_error(source, line, text, &e, rule));
+                diags.push(syntax_error(line, text, &e, rule));
                 if first == "track" {
-                    let name = text.split_whitespace().nth(1).and_then(|w| {
-                        let w = w.trim_end_matches('{');
-                        let ok = w.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-                            && w.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
-                        let off = line.start + text.find(w)?;
-                        ok.then(|| Ident { text: w.to_string(), span: Span::new(off, off + w.len()) })
-                    });
-                    let trimmed = text.trim_end();
-                    events.push(Event::Open(name, Span::new(line.start, line.start + trimmed.len())));
+                    // Keep the block, so its body is checked and its `}` matched.
+                    // The name is the word after the keyword, if it is one.
+                    let kw_end = text.find("track").map_or(0, |i| i + "track".len());
+                    let after = &text[kw_end..];
+                    let lead = after.len() - after.trim_start_matches([' ', '\t']).len();
+                    let word: &str =
+                        after[lead..].split(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).next().unwrap_or("");
+                    let name =
+                        (lead > 0 && word.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')).then(|| {
+                            let off = line.start + kw_end + lead;
+                            Ident { text: word.to_string(), span: Span::new(off, off + word.len()) }
+                        });
+                    let code = text.find('#').map_or(text, |i| &text[..i]).trim_end();
+                    events.push(Event::Open(name, Span::new(line.start, line.start + code.len()), false));
+                    // `track a { … }` on one line: the `}` closes it (the syntax
+                    // error above says to split the line), not the next `}`.
+                    if code.ends_with('}') {
+                        let at = line.start + code.len() - 1;
+                        events.push(Event::Close(Span::new(at, at + 1)));
+                    }
+                } else {
+                    let name = (rule == Rule::component_line)
+                        .then(|| text.split_whitespace().nth(1))
+                        .flatten()
+                        .map(|w| w.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).next().unwrap_or(""))
+                        .filter(|w| !w.is_empty())
+                        .map(str::to_string);
+                    events.push(Event::Broken(Span::new(line.start, line.end), name));
                 }
             }
         }
@@ -261,8 +300,22 @@ pub fn parse(source: &str) -> (SyntaxTree, Vec<Diagnostic>) {
                 Some(block) => block.body.push(Item::Stmt(s)),
                 None => top.push(Item::Stmt(s)),
             },
-            Event::Open(name, header) => {
-                stack.push(TrackBlock { name, header, body: Vec::new(), close: None });
+            Event::Open(name, header, parsed) => {
+                let broken = if parsed { Vec::new() } else { vec![header] };
+                stack.push(TrackBlock {
+                    name,
+                    header,
+                    body: Vec::new(),
+                    close: None,
+                    broken,
+                    broken_names: Vec::new(),
+                });
+            }
+            Event::Broken(span, name) => {
+                if let Some(block) = stack.last_mut() {
+                    block.broken.push(span);
+                    block.broken_names.extend(name);
+                }
             }
             Event::Close(span) => match stack.pop() {
                 Some(mut block) => {
@@ -280,7 +333,9 @@ pub fn parse(source: &str) -> (SyntaxTree, Vec<Diagnostic>) {
             },
         }
     }
-    while let Some(block) = stack.pop() {
+    while let Some(mut block) = stack.pop() {
+        // The rest of the block may be missing: do not also report what it lacks.
+        block.broken.push(block.header);
         let what = block.name.as_ref().map_or_else(|| "track".to_string(), |n| format!("track `{}`", n.text));
         diags.push(
             Diagnostic::new(Code::Syntax, block.header, format!("{what} is never closed"))
@@ -293,6 +348,30 @@ pub fn parse(source: &str) -> (SyntaxTree, Vec<Diagnostic>) {
         }
     }
     (SyntaxTree { items: top, comments }, diags)
+}
+
+/// The names a statement gives or refers to, with what each names.
+fn names_in(stmt: &Stmt) -> Vec<(&Ident, &'static str)> {
+    match &stmt.kind {
+        StmtKind::Component { name, .. } => vec![(name, "a component")],
+        StmtKind::Load { target, .. } => vec![(target, "a component")],
+        StmtKind::Sweep { component, .. } => vec![(component, "a component")],
+        StmtKind::Compare { tracks, reference } => {
+            tracks.iter().chain(std::iter::once(reference)).map(|t| (t, "a track")).collect()
+        }
+        _ => Vec::new(),
+    }
+}
+
+/// `track` is the one reserved word (SPEC §1.1): it cannot be a name.
+fn reserved_name(name: &Ident, what: &str, diags: &mut Vec<Diagnostic>) {
+    if name.text == "track" {
+        diags.push(
+            Diagnostic::new(Code::Syntax, name.span, format!("`track` is a keyword and cannot be the name of {what}"))
+                .with_label("reserved")
+                .with_help("choose another name, e.g. `track_bed`"),
+        );
+    }
 }
 
 /// The first word of a line (an identifier, or `}`), skipping white space and
@@ -446,12 +525,13 @@ fn describe_rule(r: Rule) -> Option<&'static str> {
     })
 }
 
-fn syntax_error(source: &str, line: LogicalLine, text: &str, e: &pest::error::Error<Rule>, rule: Rule) -> Diagnostic {
+fn syntax_error(line: LogicalLine, text: &str, e: &pest::error::Error<Rule>, rule: Rule) -> Diagnostic {
     let pos = match e.location {
         InputLocation::Pos(p) => p,
         InputLocation::Span((s, _)) => s,
     };
     let pos = pos.min(text.len());
+    let at = |from: usize, len: usize| Span::new(line.start + from, line.start + from + len);
     // The offending token: from pos to the next white space (at least one char).
     let rest = &text[pos..];
     let tok_len = if rest.is_empty() || rest.starts_with(['\n', '\r']) {
@@ -464,14 +544,32 @@ fn syntax_error(source: &str, line: LogicalLine, text: &str, e: &pest::error::Er
             l
         }
     };
-    let found = if tok_len == 0 { "the end of the line".to_string() } else { format!("`{}`", &rest[..tok_len]) };
+    let token = &rest[..tok_len];
+    let found = match token {
+        "" => "the end of the line".to_string(),
+        " " | "\t" => "a space".to_string(),
+        t => format!("`{t}`"),
+    };
+    let mut positives: &[Rule] = &[];
+    if let pest::error::ErrorVariant::ParsingError { positives: p, .. } = &e.variant {
+        positives = p;
+    }
+    // Where a parameter's value was expected, say "a value": the alternatives
+    // (quantity, quoted string, word) read badly one by one.
+    let value_expected = rule != Rule::plugin_line
+        && positives.contains(&Rule::string)
+        && (positives.contains(&Rule::quantity) || positives.contains(&Rule::number));
     let mut expected: Vec<&str> = Vec::new();
-    if let pest::error::ErrorVariant::ParsingError { positives, .. } = &e.variant {
-        for r in positives {
-            if let Some(d) = describe_rule(*r) {
-                if !expected.contains(&d) {
-                    expected.push(d);
-                }
+    if value_expected {
+        expected.push("a value (a number with its unit, e.g. `0.3m`, or a word)");
+    }
+    for r in positives {
+        if value_expected && matches!(r, Rule::quantity | Rule::string | Rule::ident | Rule::number) {
+            continue;
+        }
+        if let Some(d) = describe_rule(*r) {
+            if !expected.contains(&d) {
+                expected.push(d);
             }
         }
     }
@@ -483,18 +581,105 @@ fn syntax_error(source: &str, line: LogicalLine, text: &str, e: &pest::error::Er
             Some(format!("{} or {}", expected.join(", "), last))
         }
     };
-    let start = line.start + pos;
-    let span = Span::new(start, start + tok_len);
-    let message = match &expected {
+    let generic = match &expected {
         Some(x) => format!("expected {x}, found {found}"),
         None => format!("unexpected {found}"),
     };
-    let _ = source;
-    let help = syntax_help(rule, &rest[..tok_len], expected.as_deref());
-    Diagnostic::new(Code::Syntax, span, message).with_label("here").with_help_opt(help)
+
+    // The word before the error, and whether white space separates it.
+    let before = &text[..pos];
+    let trimmed = before.trim_end_matches([' ', '\t', '\\', '\r', '\n']);
+    let spaced = trimmed.len() < before.len();
+    let prev_start = trimmed.rfind([' ', '\t', '\r', '\n']).map_or(0, |i| i + 1);
+    let prev = &trimmed[prev_start..];
+    let is_name = |w: &str| {
+        w.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
+            && w.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+    };
+    let next_word = |from: &str| from.split_whitespace().next().unwrap_or("").to_string();
+
+    // `key=` with nothing (or a space) after it.
+    if !spaced && prev.ends_with('=') && value_expected {
+        let key = prev.trim_end_matches('=');
+        let key = key.rsplit(['=', ' ']).next().unwrap_or(key);
+        let span = at(pos - key.len() - 1, key.len() + 1);
+        let help = match next_word(rest) {
+            w if !w.is_empty() && !w.contains('=') => format!("write `{key}={w}`, with no space after `=`"),
+            _ => format!("write the value right after `=`, e.g. `{key}=…` with a number and its unit"),
+        };
+        return Diagnostic::new(Code::Syntax, span, format!("`{key}=` has no value"))
+            .with_label("value missing")
+            .with_help(help);
+    }
+    // A stray `=`: `key = value`, or `=` with no key.
+    if let Some(after) = token.strip_prefix('=') {
+        let value = if after.is_empty() { next_word(&rest[1..]) } else { after.to_string() };
+        let help = if spaced && is_name(prev) && !value.is_empty() {
+            format!("write `{prev}={value}`: a parameter is one word `key=value`, with no spaces around `=`")
+        } else {
+            "a parameter is one word `key=value`, with no spaces around `=`, e.g. `thickness=0.3m`".to_string()
+        };
+        return Diagnostic::new(Code::Syntax, at(pos, 1), format!("unexpected `=`: {}", generic_tail(&expected)))
+            .with_label("here")
+            .with_help(help);
+    }
+    // A decimal comma: `0,3m`.
+    if let Some(c) = token.find(',') {
+        let word = format!("{}{}", if spaced { "" } else { prev }, token);
+        let fixed = word.replacen(',', ".", 1);
+        let number_before = word[..word.find(',').unwrap_or(0)].ends_with(|c: char| c.is_ascii_digit());
+        let (message, help) = if number_before {
+            ("numbers are written with a decimal point, found `,`", format!("write `{fixed}`"))
+        } else {
+            ("unexpected `,`", "parameters are separated by spaces, not commas".to_string())
+        };
+        return Diagnostic::new(Code::Syntax, at(pos + c, 1), message).with_label("here").with_help(help);
+    }
+    // `10Hz-500Hz`: the unit swallowed a `-` meant as the range operator.
+    if expected.as_deref().is_some_and(|x| x.starts_with("`..`")) && !prev.is_empty() {
+        let dash = prev.char_indices().skip(1).find(|&(i, c)| {
+            c == '-'
+                && !prev[..i].ends_with(['^', 'e', 'E'])
+                && prev[i + 1..].starts_with(|d: char| d.is_ascii_digit() || d == '.')
+        });
+        if let Some((i, _)) = dash {
+            let fixed = format!("{}..{}", &prev[..i], &prev[i + 1..]);
+            return Diagnostic::new(
+                Code::Syntax,
+                at(prev_start + i, 1),
+                "a range is written FROM..TO with `..`, found `-`",
+            )
+            .with_label("not a range operator")
+            .with_help(format!("write `{fixed}`"));
+        }
+    }
+    // An unclosed string.
+    if token.starts_with('"') && !rest[1..].contains('"') {
+        let end = rest.trim_end_matches(['\r', '\n']).len();
+        return Diagnostic::new(Code::Syntax, at(pos, end), "the quoted path has no closing `\"`")
+            .with_label("unclosed")
+            .with_help("end the path with `\"`, e.g. `plugin \"plugins/libmine.so\"`");
+    }
+    let help = syntax_help(rule, token, prev, spaced, before, expected.as_deref());
+    Diagnostic::new(Code::Syntax, at(pos, tok_len), generic).with_label("here").with_help_opt(help)
 }
 
-fn syntax_help(rule: Rule, token: &str, expected: Option<&str>) -> Option<String> {
+/// "expected X" (or nothing) for a message that names the found token first.
+fn generic_tail(expected: &Option<String>) -> String {
+    match expected {
+        Some(x) => format!("expected {x}"),
+        None => "not allowed here".to_string(),
+    }
+}
+
+fn syntax_help(
+    rule: Rule,
+    token: &str,
+    prev: &str,
+    spaced: bool,
+    before: &str,
+    expected: Option<&str>,
+) -> Option<String> {
     let usage = match rule {
         Rule::version_line => "write the language version as `tvl 1`",
         Rule::frequency_line => "write `frequency 10Hz..500Hz step=1Hz` or `frequency 10Hz..500Hz points=300 log`",
@@ -508,16 +693,27 @@ fn syntax_help(rule: Rule, token: &str, expected: Option<&str>) -> Option<String
         Rule::sweep_line => "write `sweep COMPONENT.PARAM FROM..TO steps=N [log]`",
         _ => "a component is written `KIND NAME key=value …`, e.g. `layer ballast thickness=0.3m rho=2100kg/m3 E=200MPa damp=15%`",
     };
-    if token.contains(' ') {
-        return Some(usage.to_string());
+    let is_name = |w: &str| {
+        w.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
+            && w.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+    };
+    let numberish = |t: &str| t.trim_start_matches(['+', '-']).starts_with(|c: char| c.is_ascii_digit() || c == '.');
+    // `track a { mass b mass=1 }`: statements on the header line.
+    if rule == Rule::track_line && before.contains('{') {
+        return Some(
+            "a track's statements go on the lines after `track NAME {`, one per line, and `}` alone on the last line"
+                .into(),
+        );
     }
-    if expected.is_some_and(|e| e.starts_with("`=`")) || token.starts_with('=') {
-        return Some("parameters are written `key=value` with no spaces around `=`, e.g. `thickness=0.3m`".into());
+    if token.starts_with('}') && rule != Rule::close_line {
+        return Some("`}` closes a track and stands alone on its own line".into());
     }
-    if token.contains(',') {
-        return Some("numbers use a decimal point, not a comma (`0.3`, not `0,3`)".into());
+    // `sublayers 4`: a key and its value apart.
+    let in_options = matches!(rule, Rule::component_line | Rule::spread_line | Rule::frequency_line | Rule::load_line);
+    if in_options && spaced && is_name(prev) && numberish(token) && expected.is_some_and(|e| e.contains("a name")) {
+        return Some(format!("did you mean `{prev}={token}`? a parameter is written `key=value`, with no spaces"));
     }
-    if token.starts_with(|c: char| c.is_ascii_digit()) && expected.is_some_and(|e| e.starts_with("a name")) {
+    if numberish(token) && expected.is_some_and(|e| e.starts_with("a name")) {
         return Some(format!("names start with a letter or `_`; {usage}"));
     }
     Some(usage.to_string())
@@ -553,6 +749,36 @@ mod tests {
         let src = "track a {\n layer b thickness 0.3\n mass = 3\n load\n rock r rho=1 cp=1\n}\n";
         let (_, diags) = parse(src);
         assert_eq!(diags.len(), 3, "{diags:#?}");
+    }
+
+    #[test]
+    fn parameters_are_one_word() {
+        let (_, diags) = parse("track a {\n  layer b thickness = 0.3m\n}\n");
+        assert_eq!(diags.len(), 1, "{diags:#?}");
+        assert_eq!(diags[0].span, Span::new(30, 31), "the stray `=`");
+        let (_, diags) = parse("track a {\n  layer b thickness= rho=1\n}\n");
+        assert_eq!(diags.len(), 1, "{diags:#?}");
+        assert_eq!(diags[0].message, "`thickness=` has no value");
+    }
+
+    #[test]
+    fn track_is_reserved() {
+        let (_, diags) = parse("track a {\n  mass track mass=1\n  load track 1kN\n}\ncompare track against a\n");
+        assert_eq!(diags.len(), 3, "{diags:#?}");
+        assert!(diags.iter().all(|d| d.code == Code::Syntax && d.span.len() == "track".len()));
+    }
+
+    #[test]
+    fn broken_lines_are_recorded_on_their_block() {
+        // A header with statements on its line is closed by its own `}`.
+        let (tree, diags) = parse("track a { mass b mass=1 }\ntrack c {\n  mass d mass 1\n");
+        assert_eq!(diags.len(), 3, "header, broken line, unclosed: {diags:#?}");
+        let Item::Track(a) = &tree.items[0] else { panic!() };
+        assert!(a.close.is_some() && !a.broken.is_empty());
+        assert_eq!(a.name.as_ref().unwrap().span, Span::new(6, 7));
+        let Item::Track(c) = &tree.items[1] else { panic!() };
+        assert_eq!(c.broken.len(), 2, "the broken line and the unclosed header");
+        assert_eq!(c.broken_names, ["d"]);
     }
 
     #[test]

@@ -1,0 +1,78 @@
+//! One insta snapshot per bad input under `tests/fixtures/`: the source and
+//! every diagnostic rendered as miette draws it (fixed width, no colour), plus
+//! the code, line and column of each, so a reviewer sees input and message
+//! together.
+
+use tvl_parser::diagnostic::line_column;
+use tvl_parser::render::{self, Style};
+use tvl_parser::{check_bytes, Plugins, Registry};
+
+fn render_fixture(name: &str, bytes: &[u8]) -> String {
+    let (text, checked) = check_bytes(bytes, &Registry::builtin(), Plugins::Unsupported);
+    let mut out = String::new();
+    out.push_str("── source ──\n");
+    for (i, line) in text.lines().enumerate() {
+        out.push_str(&format!("{:>3} │ {line}\n", i + 1));
+    }
+    out.push_str("── diagnostics ──\n");
+    for d in &checked.diagnostics {
+        let (line, col) = line_column(&text, d.span.start);
+        out.push_str(&format!("{} at {line}:{col} (bytes {}..{})\n", d.code, d.span.start, d.span.end));
+    }
+    out.push_str("── rendered ──\n");
+    for d in &checked.diagnostics {
+        out.push_str(&render::human(d, name, &text, Style::plain()));
+    }
+    out
+}
+
+#[test]
+fn bad_inputs() {
+    insta::glob!("fixtures/*.tvl", |path| {
+        let bytes = std::fs::read(path).unwrap();
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        let (_, checked) = check_bytes(&bytes, &Registry::builtin(), Plugins::Unsupported);
+        // A fixture whose name starts with `warn-` must check without errors;
+        // every other fixture is a bad input and must produce at least one error.
+        if name.starts_with("warn-") {
+            assert!(!checked.has_errors(), "{name}: expected only warnings");
+            assert!(!checked.diagnostics.is_empty(), "{name}: expected a warning");
+        } else {
+            assert!(checked.has_errors(), "{name}: expected an error");
+        }
+        // The code named in the file name's prefix must be among the diagnostics:
+        // `range-damp.tvl` must yield `tvl::range`.
+        let expected = name.split('-').next().unwrap().to_string();
+        let codes: Vec<&str> = checked.diagnostics.iter().map(|d| d.code.as_str()).collect();
+        let wanted = match expected.as_str() {
+            "multi" | "misc" => None,
+            "warn" => Some("tvl::warning::".to_string()),
+            other => Some(format!("tvl::{other}")),
+        };
+        if let Some(w) = wanted {
+            assert!(codes.iter().any(|c| c.starts_with(&w)), "{name}: wanted {w}, got {codes:?}");
+        }
+        insta::assert_snapshot!(render_fixture(&name, &bytes));
+    });
+}
+
+#[test]
+fn examples_check_clean() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples");
+    let mut n = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "tvl") {
+            let bytes = std::fs::read(&path).unwrap();
+            let (_, checked) = check_bytes(&bytes, &Registry::builtin(), Plugins::Unsupported);
+            let errs: Vec<_> = checked.diagnostics.iter().filter(|d| d.is_error()).collect();
+            if path.file_name().unwrap().to_string_lossy().contains("plugin") {
+                continue;
+            }
+            assert!(errs.is_empty(), "{}: {errs:#?}", path.display());
+            assert!(checked.model.is_some());
+            n += 1;
+        }
+    }
+    assert!(n >= 4, "expected the paper's examples, found {n}");
+}
