@@ -4,7 +4,10 @@
 
 mod check;
 mod files;
+mod fmt;
+mod lsp;
 mod output;
+mod plot;
 mod plugins;
 mod solve;
 
@@ -57,8 +60,35 @@ enum Command {
     ///
     /// Exit status: 0 on success, 1 when the file has errors or a system is
     /// singular, 2 on a usage or I/O error.
-    #[command(after_help = "Examples:\n  tvl solve examples/table1.tvl\n  tvl solve examples/table1.tvl --format csv --quantity acc --output table1.csv\n  tvl solve examples/table2-axle.tvl --format json")]
+    #[command(
+        after_help = "Examples:\n  tvl solve examples/table1.tvl\n  tvl solve examples/table1.tvl --format csv --quantity acc --output table1.csv\n  tvl solve examples/table2-axle.tvl --format json"
+    )]
     Solve(solve::SolveArgs),
+    /// Check, solve and draw one figure of a file as SVG.
+    ///
+    /// `accelerations`: |a| at every interface of one track (the paper's
+    /// Fig. 5(a)); `insertion-loss`: every comparison, narrow band and
+    /// third-octave bands (Figs. 5(b), 6, 7); `floor`: the floor velocity level
+    /// of every track. Frequency is on a log axis over the grid's range.
+    ///
+    /// Exit status: 0 on success, 1 when the file has errors or a system is
+    /// singular, 2 on a usage or I/O error.
+    #[command(
+        after_help = "Examples:\n  tvl plot examples/table1.tvl --output table1-il.svg\n  tvl plot examples/table1.tvl --what accelerations --track with_mat -o table1-acc.svg\n  tvl plot examples/table2-rail.tvl --il acceleration -o table2-rail.svg\n  tvl plot examples/table2-axle.tvl --what floor -o table2-axle-floor.svg"
+    )]
+    Plot(plot::PlotArgs),
+    /// Rewrite files in the canonical layout (or, with --check, list those
+    /// that would change).
+    ///
+    /// Exit status: 0 when every file is formatted, 1 when a file has syntax
+    /// errors or (with --check) would change, 2 on a usage or I/O error.
+    #[command(after_help = "Examples:\n  tvl fmt examples/*.tvl\n  tvl fmt --check examples/*.tvl")]
+    Fmt(fmt::FmtArgs),
+    /// Run the language server over standard input and output (for editors).
+    ///
+    /// Plugins are loaded only when the client sets the initialization option
+    /// `{"loadPlugins": true}`.
+    Lsp(lsp::LspArgs),
 }
 
 /// What every command shares: the registry of kinds and how plugins load.
@@ -94,6 +124,10 @@ impl Env {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // The language server loads no plugin before its client allows it.
+    if let Command::Lsp(args) = &cli.command {
+        return ExitCode::from(lsp::run(args, &cli.plugins, cli.no_plugins));
+    }
     let env = match Env::new(&cli) {
         Ok(env) => env,
         Err(msg) => {
@@ -104,6 +138,9 @@ fn main() -> ExitCode {
     let code = match cli.command {
         Command::Check(args) => check::run(&args, &env),
         Command::Solve(args) => solve::run(&args, &env),
+        Command::Plot(args) => plot::run(&args, &env),
+        Command::Fmt(args) => fmt::run(&args, &env),
+        Command::Lsp(_) => unreachable!("the language server is started above"),
     };
     ExitCode::from(code)
 }

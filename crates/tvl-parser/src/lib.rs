@@ -4,11 +4,13 @@
 //! dimensions ([`units`]), validates component parameters against the schemas
 //! of the kind [`registry`], and lowers a file to the [`ir::Model`] the solver
 //! consumes ([`check()`]). It reports every problem at once as [`Diagnostic`]s
-//! and renders them ([`render`]). It knows nothing of solving, and loads no
-//! library itself: plugin statements go through a caller's [`PluginHost`].
+//! and renders them ([`render`]); [`format`](mod@format) lays a file out canonically. It
+//! knows nothing of solving, and loads no library itself: plugin statements go
+//! through a caller's [`PluginHost`].
 
 pub mod check;
 pub mod diagnostic;
+pub mod format;
 pub mod ir;
 pub mod registry;
 pub mod render;
