@@ -10,6 +10,7 @@ mod output;
 mod plot;
 mod plugins;
 mod solve;
+mod sweeps;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;

@@ -6,11 +6,13 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use serde::Serialize;
+use tvl_parser::ir::Model;
 use tvl_parser::{Code, Diagnostic};
-use tvl_solver::{Complex64, ModelSolution, SolveError, TrackSolution};
+use tvl_solver::{Complex64, ModelSolution, SolveError, SweepSolution, TrackSolution};
 
 use crate::files::{self, Source};
 use crate::output;
+use crate::sweeps;
 
 #[derive(Args, Debug)]
 pub struct SolveArgs {
@@ -64,7 +66,15 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
         }
         return 1;
     };
-    let solution = match tvl_solver::solve_model(model) {
+    // The table and band CSV need no node displacements: solve the floor only.
+    let floor_only = args.format == Format::Table || (args.format == Format::Csv && args.bands);
+    let solved = if floor_only {
+        tvl_solver::solve_model_floor(model, tvl_solver::SolveOptions::default())
+    } else {
+        tvl_solver::solve_model(model)
+    };
+    let solved = solved.and_then(|s| Ok((s, sweeps::solve_all(model)?)));
+    let (solution, sweeps) = match solved {
         Ok(s) => s,
         Err(e) => {
             let d = solve_diagnostic(&src, &e);
@@ -73,10 +83,19 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
         }
     };
     let result = output::emit(args.output.as_deref(), |w| match args.format {
-        Format::Table => write_table(w, &src, &solution),
-        Format::Json => write_json(w, &solution),
-        Format::Csv if args.bands => write_csv_bands(w, &solution),
-        Format::Csv => write_csv(w, &solution, args.quantity),
+        Format::Table => {
+            write_table(w, &src, &solution)?;
+            sweeps::write_table(w, model, &sweeps)
+        }
+        Format::Json => write_json(w, &solution, model, &sweeps),
+        Format::Csv if args.bands => {
+            write_csv_bands(w, &solution)?;
+            sweeps::write_csv(w, model, &sweeps)
+        }
+        Format::Csv => {
+            write_csv(w, &solution, args.quantity)?;
+            sweeps::write_csv(w, model, &sweeps)
+        }
     });
     match result {
         Ok(()) => 0,
@@ -98,13 +117,33 @@ pub fn solve_diagnostic(src: &Source, e: &SolveError) -> Diagnostic {
         )
         .with_label("singular here")
         .with_help("an undamped resonance falls exactly on a grid frequency: add damping (`damp=…`) or move the grid"),
-        SolveError::Plugin { plugin, kind, frequency_hz, message, .. } => Diagnostic::new(
-            Code::Plugin,
-            span,
-            format!("plugin `{plugin}`, kind `{kind}`, failed at {} Hz: {message}", fmt_hz(*frequency_hz)),
-        )
-        .with_label("this component")
-        .with_help("the plugin's result was rejected; nothing was written"),
+        SolveError::Plugin { track, plugin, kind, component, frequency_hz, message } => {
+            // Name the component as the user wrote it, and drop the solver's
+            // "the plugin reported:" when the host's text already says "the plugin …".
+            let name = src
+                .checked
+                .model
+                .iter()
+                .flat_map(|m| &m.tracks)
+                .filter(|t| t.name == *track)
+                .flat_map(|t| &t.components)
+                .find(|c| c.source == *component)
+                .map_or_else(|| "?".to_owned(), |c| c.name.clone());
+            let message = message.strip_prefix("the plugin reported: ").unwrap_or(message);
+            Diagnostic::new(
+                Code::Plugin,
+                span,
+                format!(
+                    "plugin `{plugin}`, kind `{kind}`, component `{name}` of track `{track}` failed at {} Hz: {message}",
+                    fmt_hz(*frequency_hz)
+                ),
+            )
+            .with_label(format!("this `{kind}` component"))
+            .with_help(
+                "nothing was written. A panic, a non-finite or a non-symmetric stiffness is a bug in the \
+                 plugin; another status means it cannot evaluate this component here (its message says why)",
+            )
+        }
         SolveError::EmptyBand { .. } | SolveError::GridMismatch { .. } => {
             Diagnostic::new(Code::Frequency, span, e.to_string())
         }
@@ -186,6 +225,7 @@ struct JsonModel<'a> {
     schema_version: u32,
     tracks: Vec<JsonTrack<'a>>,
     comparisons: Vec<JsonComparison<'a>>,
+    sweeps: Vec<sweeps::JsonSweep<'a>>,
 }
 
 #[derive(Serialize)]
@@ -244,7 +284,12 @@ fn json_track(t: &TrackSolution) -> JsonTrack<'_> {
         nodes: t
             .nodes
             .iter()
-            .map(|n| JsonNode { name: &n.name, depth_m: n.depth_m, area_m2: n.area_m2, displacement_m: cs(&n.displacement) })
+            .map(|n| JsonNode {
+                name: &n.name,
+                depth_m: n.depth_m,
+                area_m2: n.area_m2,
+                displacement_m: cs(&n.displacement),
+            })
             .collect(),
         floor: JsonFloor {
             force_n: cs(&t.floor.force),
@@ -259,8 +304,9 @@ fn json_track(t: &TrackSolution) -> JsonTrack<'_> {
     }
 }
 
-fn json_model(sol: &ModelSolution) -> JsonModel<'_> {
+fn json_model<'a>(sol: &'a ModelSolution, model: &'a Model, sweeps: &'a [SweepSolution]) -> JsonModel<'a> {
     JsonModel {
+        sweeps: sweeps::json(model, sweeps),
         schema_version: 1,
         tracks: sol.tracks.iter().map(json_track).collect(),
         comparisons: sol
@@ -281,8 +327,8 @@ fn json_model(sol: &ModelSolution) -> JsonModel<'_> {
     }
 }
 
-fn write_json(w: &mut dyn Write, sol: &ModelSolution) -> io::Result<()> {
-    serde_json::to_writer(&mut *w, &json_model(sol)).map_err(io::Error::other)?;
+fn write_json(w: &mut dyn Write, sol: &ModelSolution, model: &Model, sweeps: &[SweepSolution]) -> io::Result<()> {
+    serde_json::to_writer(&mut *w, &json_model(sol, model, sweeps)).map_err(io::Error::other)?;
     writeln!(w)
 }
 

@@ -199,6 +199,7 @@ fn lower(tree: &SyntaxTree, registry: &Registry, cx: &mut Cx) -> Option<ir::Mode
     let default_bands = bands.map_or((Bands::default(), None), |(b, s)| (b, Some(s)));
     let grid_span = grid.map(|(_, s)| s);
     let mut tracks = Vec::new();
+    let mut sweeps = Vec::new();
     let mut names: HashMap<String, (usize, Span)> = HashMap::new();
     let mut ok = true;
     for block in &track_blocks {
@@ -219,7 +220,13 @@ fn lower(tree: &SyntaxTree, registry: &Registry, cx: &mut Cx) -> Option<ir::Mode
             }
         }
         match lower_track(block, registry, default_grid, grid_span, default_bands, cx) {
-            Some(t) => tracks.push(t),
+            Some((t, sweep)) => {
+                if let Some(mut sw) = sweep {
+                    sw.track = tracks.len();
+                    sweeps.push(sw);
+                }
+                tracks.push(t)
+            }
             None => {
                 ok = false;
                 // Keep indices aligned with names: a placeholder that is never used.
@@ -273,7 +280,7 @@ fn lower(tree: &SyntaxTree, registry: &Registry, cx: &mut Cx) -> Option<ir::Mode
             }
         }
     }
-    ok.then_some(ir::Model { tracks, comparisons })
+    ok.then_some(ir::Model { tracks, comparisons, sweeps })
 }
 
 fn placeholder_track() -> ir::Track {
@@ -1103,7 +1110,7 @@ fn lower_track(
     grid_span: Option<Span>,
     default_bands: (Bands, Option<Span>),
     cx: &mut Cx,
-) -> Option<ir::Track> {
+) -> Option<(ir::Track, Option<ir::Sweep>)> {
     let track_name = block.name.as_ref().map_or("?", |n| n.text.as_str());
     let header_span = block.name.as_ref().map_or(block.header, |n| n.span);
     let source = cx.source(block.header);
@@ -1115,6 +1122,9 @@ fn lower_track(
     let mut components: Vec<(ir::Component, Span, Span)> = Vec::new(); // (component, name span, stmt span)
     let mut load_stmts: Vec<&Stmt> = Vec::new();
     let mut comp_names: HashMap<String, Span> = HashMap::new();
+    // The validated values and schema of each lowered component, for sweeps.
+    let mut comp_values: Vec<(Values, &KindSchema, Span)> = Vec::new();
+    let mut sweep_stmts: Vec<&Stmt> = Vec::new();
     // Components that were written but could not be lowered (unknown kind, bad
     // parameters): loads on them, and checks of where the nodes fall, would
     // only repeat their errors.
@@ -1254,6 +1264,7 @@ fn lower_track(
                     continue;
                 };
                 let src = cx.source(s.span);
+                comp_values.push((v, schema, at));
                 components.push((
                     ir::Component { name: name.text.clone(), source: src, node: 0, kind: ck },
                     name.span,
@@ -1261,14 +1272,7 @@ fn lower_track(
                 ));
             }
             StmtKind::Load { .. } => load_stmts.push(s),
-            StmtKind::Sweep { .. } => {
-                cx.push(
-                    Diagnostic::new(Code::Structure, s.span, "`sweep` is not supported by this version of tvl")
-                        .with_label("not supported")
-                        .with_help("write one track per variant for now"),
-                );
-                ok = false;
-            }
+            StmtKind::Sweep { .. } => sweep_stmts.push(s),
             StmtKind::Compare { .. } => {
                 cx.push(
                     Diagnostic::new(Code::Structure, s.span, "`compare` stands inside a track")
@@ -1479,7 +1483,7 @@ fn lower_track(
         ok = false;
     }
     let _ = node_spans;
-    ok.then(|| ir::Track {
+    let track = ir::Track {
         name: track_name.to_string(),
         source,
         grid,
@@ -1488,7 +1492,262 @@ fn lower_track(
         components: components.into_iter().map(|(c, _, _)| c).collect(),
         nodes,
         loads,
-    })
+    };
+    let sweep = lower_sweeps(&track, &sweep_stmts, &comp_values, &failed, cx);
+    if !ok || sweep.as_ref().is_some_and(Option::is_none) {
+        return None;
+    }
+    Some((track, sweep.flatten()))
+}
+
+/// The largest sweep grid accepted, in points (the product of every `steps`).
+pub const MAX_SWEEP_POINTS: usize = 100_000;
+
+/// One checked `sweep` statement.
+struct SweepAxis {
+    component: usize,
+    param: usize,
+    values: Vec<f64>,
+    name: String,
+}
+
+/// Check the `sweep` statements of a track and build every variant. `None`:
+/// no sweep; `Some(None)`: a sweep with errors (reported).
+fn lower_sweeps(
+    track: &ir::Track,
+    stmts: &[&Stmt],
+    comp_values: &[(Values, &KindSchema, Span)],
+    failed: &[&str],
+    cx: &mut Cx,
+) -> Option<Option<ir::Sweep>> {
+    let first = stmts.first()?;
+    let mut axes: Vec<SweepAxis> = Vec::new();
+    let mut ok = true;
+    let mut span = first.span;
+    for s in stmts {
+        span = span.join(s.span);
+        let StmtKind::Sweep { component, param, range, options } = &s.kind else { continue };
+        let Some(ci) = track.components.iter().position(|c| c.name == component.text) else {
+            if !failed.contains(&component.text.as_str()) {
+                let help = closest(&component.text, track.components.iter().map(|c| c.name.as_str()))
+                    .map(|c| format!("did you mean `{c}`?"))
+                    .unwrap_or_else(|| {
+                        "sweep a component of this track: `sweep COMPONENT.PARAM FROM..TO steps=N`".into()
+                    });
+                cx.push(
+                    Diagnostic::new(
+                        Code::UnknownName,
+                        component.span,
+                        format!("track `{}` has no component `{}`", track.name, component.text),
+                    )
+                    .with_label("unknown component")
+                    .with_help(help),
+                );
+            }
+            ok = false;
+            continue;
+        };
+        let (values, schema, _) = &comp_values[ci];
+        let owner = format!("`{} {}`", schema.name, component.text);
+        let Some(pi) = schema.param_index(&param.text) else {
+            let help = closest(&param.text, schema.params.iter().map(|p| p.name.as_str()))
+                .map(|c| format!("did you mean `{c}`?"))
+                .unwrap_or_else(|| {
+                    format!("{owner} takes {}", list(schema.params.iter().map(|p| p.name.as_str()).collect()))
+                });
+            cx.push(
+                Diagnostic::new(Code::UnknownParam, param.span, format!("{owner} has no parameter `{}`", param.text))
+                    .with_label("unknown parameter")
+                    .with_help(help),
+            );
+            ok = false;
+            continue;
+        };
+        let p = &schema.params[pi];
+        if !matches!(p.ty, ParamType::Quantity(_)) {
+            cx.push(
+                Diagnostic::new(Code::Structure, param.span, format!("`{}` cannot be swept", p.name))
+                    .with_label("not a quantity")
+                    .with_help("a sweep varies a quantity; counts and choices (such as `sublayers`, `coupling`) change the model's structure: write one track per variant"),
+            );
+            ok = false;
+            continue;
+        }
+        if axes.iter().any(|a| a.component == ci && a.param == pi) {
+            cx.push(
+                Diagnostic::new(
+                    Code::DuplicateParam,
+                    s.span,
+                    format!("`{}.{}` is swept twice", component.text, p.name),
+                )
+                .with_label("second sweep")
+                .with_help("give one `sweep` per parameter; several parameters form the full grid"),
+            );
+            ok = false;
+            continue;
+        }
+        // A swept parameter takes the place of its alternatives.
+        if let Some(alt) = schema.alternative_of(&p.name) {
+            let other = alt.sets.iter().flatten().filter(|n| **n != p.name).find(|n| {
+                values.given(schema, n) && !alt.sets.iter().any(|set| set.contains(n) && set.contains(&p.name))
+            });
+            if let Some(other) = other {
+                cx.push(
+                    Diagnostic::new(
+                        Code::ConflictingParams,
+                        param.span,
+                        format!("{owner} gives `{other}`, so `{}` cannot be swept", p.name),
+                    )
+                    .with_label(format!("conflicts with `{other}`"))
+                    .with_help(format!(
+                        "sweep `{other}` instead, or give the component `{}` in place of `{other}`",
+                        p.name
+                    )),
+                );
+                ok = false;
+                continue;
+            }
+        }
+        let from = eval_quantity(&range.from, &p.name, Some(p), &p.ty, cx);
+        let to = eval_quantity(&range.to, &p.name, Some(p), &p.ty, cx);
+        let (Some(from), Some(to)) = (from, to) else {
+            ok = false;
+            continue;
+        };
+        if !(check_range(p, from, &Value::Quantity(range.from.clone()), cx)
+            & check_range(p, to, &Value::Quantity(range.to.clone()), cx))
+        {
+            ok = false;
+            continue;
+        }
+        let mut steps: Option<f64> = None;
+        let mut log = false;
+        for o in options {
+            match (o.key.text.as_str(), &o.value) {
+                ("log", None) => log = true,
+                ("steps", Some(Value::Quantity(q))) if q.unit.is_none() => match q.number.parse::<f64>() {
+                    Ok(n) if n.fract() == 0.0 && (2.0..=MAX_SWEEP_POINTS as f64).contains(&n) => steps = Some(n),
+                    _ => {
+                        cx.push(
+                            Diagnostic::new(
+                                Code::Range,
+                                q.span,
+                                format!(
+                                    "`steps` must be a whole number in [2, {MAX_SWEEP_POINTS}], found {}",
+                                    q.number
+                                ),
+                            )
+                            .with_label("out of range")
+                            .with_help("`steps=N` gives N values including both ends"),
+                        );
+                        ok = false;
+                    }
+                },
+                (key, _) => {
+                    let help = closest(key, ["steps", "log"])
+                        .map(|c| format!("did you mean `{c}`?"))
+                        .unwrap_or_else(|| "a sweep takes `steps=N` and, optionally, `log`".into());
+                    cx.push(
+                        Diagnostic::new(Code::UnknownParam, o.span, format!("`sweep` has no option `{}`", o.key.text))
+                            .with_label("unknown option")
+                            .with_help(help),
+                    );
+                    ok = false;
+                }
+            }
+        }
+        let Some(n) = steps else {
+            if ok {
+                cx.push(
+                    Diagnostic::new(Code::MissingParam, s.span, "`sweep` needs `steps=N`")
+                        .with_label("how many values?")
+                        .with_help("write e.g. `sweep mat.s 10MN/m3..100MN/m3 steps=10 log`"),
+                );
+            }
+            ok = false;
+            continue;
+        };
+        if log && (from <= 0.0 || to <= 0.0) {
+            cx.push(
+                Diagnostic::new(Code::Range, range.span, "a `log` sweep needs both ends above zero")
+                    .with_label("not positive")
+                    .with_help("drop `log` for a linear sweep"),
+            );
+            ok = false;
+            continue;
+        }
+        let n = n as usize;
+        let values: Vec<f64> = (0..n)
+            .map(|i| {
+                let t = i as f64 / (n - 1) as f64;
+                if i + 1 == n {
+                    to
+                } else if log {
+                    from * (to / from).powf(t)
+                } else {
+                    from + (to - from) * t
+                }
+            })
+            .collect();
+        axes.push(SweepAxis { component: ci, param: pi, values, name: format!("{}.{}", component.text, p.name) });
+    }
+    if !ok {
+        return Some(None);
+    }
+    let total = axes.iter().try_fold(1usize, |acc, a| acc.checked_mul(a.values.len()));
+    if total.is_none_or(|t| t > MAX_SWEEP_POINTS) {
+        cx.push(
+            Diagnostic::new(
+                Code::Range,
+                span,
+                format!("the sweeps of track `{}` form more than {MAX_SWEEP_POINTS} points", track.name),
+            )
+            .with_label("grid too large")
+            .with_help("use fewer `steps`, or split the study into several files"),
+        );
+        return Some(None);
+    }
+    let total = total.unwrap_or(0);
+    let mut points = Vec::with_capacity(total);
+    let mut variants = Vec::with_capacity(total);
+    for idx in 0..total {
+        // Mixed radix: the first axis varies slowest.
+        let mut rem = idx;
+        let mut pick = vec![0usize; axes.len()];
+        for (k, a) in axes.iter().enumerate().rev() {
+            pick[k] = rem % a.values.len();
+            rem /= a.values.len();
+        }
+        let point: Vec<f64> = axes.iter().zip(&pick).map(|(a, &i)| a.values[i]).collect();
+        let mut variant = track.clone();
+        let mut touched: Vec<usize> = axes.iter().map(|a| a.component).collect();
+        touched.sort_unstable();
+        touched.dedup();
+        for ci in touched {
+            let (values, schema, at) = &comp_values[ci];
+            let mut v = values.clone();
+            for (a, &x) in axes.iter().zip(&point) {
+                if a.component == ci {
+                    v.values[a.param] = Some(x);
+                    v.given[a.param] = Some(span);
+                }
+            }
+            match build_kind(schema, &v, cx, *at) {
+                Some(kind) => variant.components[ci].kind = kind,
+                None => return Some(None),
+            }
+        }
+        points.push(point);
+        variants.push(variant);
+    }
+    let source = cx.source(span);
+    Some(Some(ir::Sweep {
+        track: usize::MAX,
+        parameters: axes.into_iter().map(|a| a.name).collect(),
+        values: points,
+        variants,
+        source,
+    }))
 }
 
 fn damping_of(schema: &KindSchema, v: &Values) -> f64 {

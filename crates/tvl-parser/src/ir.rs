@@ -18,6 +18,25 @@ pub struct SourceId(pub u32);
 pub struct Model {
     pub tracks: Vec<Track>,
     pub comparisons: Vec<Comparison>,
+    /// The `sweep` grids, one per track that has `sweep` statements.
+    pub sweeps: Vec<Sweep>,
+}
+
+/// The `sweep COMPONENT.PARAM FROM..TO steps=N [log]` statements of one track,
+/// combined into their full grid. Each grid point is a variant of the track with
+/// those parameter values, checked like any written value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sweep {
+    /// Index of the swept track in [`Model::tracks`].
+    pub track: usize,
+    /// `COMPONENT.PARAM` of each sweep statement, in statement order.
+    pub parameters: Vec<String>,
+    /// Per grid point, the value of each parameter in SI (the first statement
+    /// varies slowest).
+    pub values: Vec<Vec<f64>>,
+    /// Per grid point, the track with those values.
+    pub variants: Vec<Track>,
+    pub source: SourceId,
 }
 
 /// One `track NAME { … }` block: a chain of components from node 0 (top) to the

@@ -20,8 +20,12 @@ pub fn level_db(x: f64, reference: f64) -> f64 {
 /// [`Bands::edges`]). `frequencies` ascending (every grid is) makes this a
 /// binary search; otherwise the points must be contiguous.
 pub fn band_range(frequencies: &[f64], n: i32) -> Option<Range<usize>> {
+    band_range_in(frequencies, frequencies.is_sorted(), n)
+}
+
+fn band_range_in(frequencies: &[f64], sorted: bool, n: i32) -> Option<Range<usize>> {
     let (lo, hi) = Bands::edges(n);
-    let range = if frequencies.is_sorted() {
+    let range = if sorted {
         frequencies.partition_point(|&f| f < lo)..frequencies.partition_point(|&f| f < hi)
     } else {
         let first = frequencies.iter().position(|&f| lo <= f && f < hi)?;
@@ -56,8 +60,9 @@ impl BandLayout {
     /// no grid point.
     pub fn new(bands: &Bands, frequencies: &[f64]) -> Result<BandLayout, i32> {
         let mut layout = BandLayout { number: vec![], nominal_hz: vec![], points: vec![] };
+        let sorted = frequencies.is_sorted();
         for n in bands.numbers() {
-            layout.points.push(band_range(frequencies, n).ok_or(n)?);
+            layout.points.push(band_range_in(frequencies, sorted, n).ok_or(n)?);
             layout.number.push(n);
             layout.nominal_hz.push(Bands::nominal(n));
         }

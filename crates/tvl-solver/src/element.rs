@@ -23,8 +23,6 @@ use tvl_parser::ir::ExternalStiffness;
 /// A symmetric 2×2 complex dynamic stiffness, `[[K11, K12], [K21, K22]]`, N/m.
 pub type DynamicStiffness = [[Complex64; 2]; 2];
 
-const I: Complex64 = Complex64 { re: 0.0, im: 1.0 };
-
 /// Hysteretic damping: `x (1 + 2iξ)` for a stiffness or a modulus.
 #[inline]
 pub fn damped(x: f64, xi: f64) -> Complex64 {
@@ -58,7 +56,7 @@ fn recip_scaled(z: Complex64) -> Complex64 {
 /// `mass_spring` (eq. 2): `[[k* − mω², −k*], [−k*, k*]]`.
 #[inline]
 pub fn mass_spring_stiffness(k: Complex64, mass: f64, omega: f64) -> DynamicStiffness {
-    [[k - mass * omega * omega, -k], [-k, k]]
+    [[k - mass * (omega * omega), -k], [-k, k]]
 }
 
 /// `spring`: `[[k*, −k*], [−k*, k*]]`.
@@ -71,11 +69,44 @@ pub fn spring_stiffness(k: Complex64) -> DynamicStiffness {
 /// `kᵢ/(2kᵢ − mω²) · [[kᵢ − mω², −kᵢ], [−kᵢ, kᵢ − mω²]]`. Returns (K11 = K22, K12).
 #[inline]
 pub fn mat_stiffness(ki: Complex64, mass: f64, omega: f64) -> (Complex64, Complex64) {
-    let mw2 = mass * omega * omega;
-    let inv = recip(2.0 * ki - mw2);
-    let k12 = -(ki * ki) * inv;
-    let k11 = (ki * (ki - mw2)) * inv;
+    mat_kernel(ki, Complex64::new(mass * (omega * omega), 0.0))
+}
+
+/// [`mat_stiffness`] for kᵢ and mω² given (in any complex arithmetic).
+#[inline(always)]
+pub(crate) fn mat_kernel<T: Arith>(ki: T, mw2: T) -> (T, T) {
+    let inv = (ki * 2.0 - mw2).recip();
+    let k12 = -(ki * ki * inv);
+    let k11 = ki * (ki - mw2) * inv;
     (k11, k12)
+}
+
+/// The complex arithmetic the kernels are written in: [`Complex64`] for one
+/// frequency, and a block of lanes for the sweep.
+pub(crate) trait Arith:
+    Copy
+    + std::ops::Add<Output = Self>
+    + std::ops::Sub<Output = Self>
+    + std::ops::Mul<Output = Self>
+    + std::ops::Mul<f64, Output = Self>
+    + std::ops::Add<f64, Output = Self>
+    + std::ops::Neg<Output = Self>
+{
+    /// i·self.
+    fn mul_i(self) -> Self;
+    /// 1/self.
+    fn recip(self) -> Self;
+}
+
+impl Arith for Complex64 {
+    #[inline(always)]
+    fn mul_i(self) -> Self {
+        Complex64::new(-self.im, self.re)
+    }
+    #[inline(always)]
+    fn recip(self) -> Self {
+        recip(self)
+    }
 }
 
 /// Below this |κh| the layer uses the Taylor series of x·cot x and x·csc x.
@@ -143,13 +174,13 @@ pub(crate) fn phasor(x: Complex64) -> Complex64 {
 }
 
 /// The exponential form of [`x_cot_csc`] given z = e^{−ix}.
-#[inline]
-pub(crate) fn x_cot_csc_phasor(x: Complex64, z: Complex64) -> (Complex64, Complex64) {
+#[inline(always)]
+pub(crate) fn x_cot_csc_phasor<T: Arith>(x: T, z: T) -> (T, T) {
     let w = z * z;
-    let q = recip(Complex64::new(1.0 - w.re, -w.im));
-    let ix = I * x;
-    let xcot = ix * (Complex64::new(1.0 + w.re, w.im) * q);
-    let xcsc = 2.0 * ix * (z * q);
+    let q = (-w + 1.0).recip();
+    let ix = x.mul_i();
+    let xcot = ix * ((w + 1.0) * q);
+    let xcsc = ix * (z * q) * 2.0;
     (xcot, xcsc)
 }
 
@@ -157,9 +188,14 @@ pub(crate) fn x_cot_csc_phasor(x: Complex64, z: Complex64) -> (Complex64, Comple
 /// below 1e-17 relative for |x| < 0.05).
 #[inline]
 pub fn x_cot_csc_series(x: Complex64) -> (Complex64, Complex64) {
+    x_cot_csc_series_kernel(x)
+}
+
+#[inline(always)]
+pub(crate) fn x_cot_csc_series_kernel<T: Arith>(x: T) -> (T, T) {
     let y = x * x;
-    let xcot = 1.0 - y * (1.0 / 3.0 + y * (1.0 / 45.0 + y * (2.0 / 945.0 + y * (1.0 / 4725.0))));
-    let xcsc = 1.0 + y * (1.0 / 6.0 + y * (7.0 / 360.0 + y * (31.0 / 15120.0 + y * (127.0 / 604800.0))));
+    let xcot = -(y * ((((y * (1.0 / 4725.0)) + 2.0 / 945.0) * y + 1.0 / 45.0) * y + 1.0 / 3.0)) + 1.0;
+    let xcsc = y * ((((y * (127.0 / 604800.0)) + 31.0 / 15120.0) * y + 7.0 / 360.0) * y + 1.0 / 6.0) + 1.0;
     (xcot, xcsc)
 }
 
@@ -195,14 +231,15 @@ impl ExternalElement {
     /// asymmetric matrix is an [`ElementError`]. The accepted matrix is
     /// symmetrised (K12 = K21 = their mean).
     pub fn stiffness(&self, omega: f64) -> Result<DynamicStiffness, ElementError> {
-        let raw = self
-            .kind
-            .stiffness(&self.values, omega, self.area, self.depth)
-            .map_err(ElementError::Plugin)?;
+        let raw = self.kind.stiffness(&self.values, omega, self.area, self.depth).map_err(ElementError::Plugin)?;
         if raw.iter().flatten().any(|v| !v.is_finite()) {
             return Err(ElementError::NonFinite);
         }
         let [k11, k12, k21, k22] = raw.map(|[re, im]| Complex64::new(re, im));
+        // Exactly symmetric, the usual case, costs one comparison (no norms).
+        if k12 == k21 {
+            return Ok([[k11, k12], [k12, k22]]);
+        }
         let max = [k11, k12, k21, k22].iter().fold(0.0f64, |m, k| m.max(k.norm()));
         let asym = (k12 - k21).norm();
         if asym > PLUGIN_SYMMETRY_TOLERANCE * max {
@@ -231,10 +268,9 @@ impl fmt::Display for ElementError {
         match self {
             ElementError::Plugin(m) => write!(f, "the plugin reported: {m}"),
             ElementError::NonFinite => write!(f, "the plugin returned a non-finite stiffness"),
-            ElementError::Asymmetric { relative } => write!(
-                f,
-                "the plugin returned a non-symmetric stiffness (|K12 − K21| = {relative:.3e} · max|K|)"
-            ),
+            ElementError::Asymmetric { relative } => {
+                write!(f, "the plugin returned a non-symmetric stiffness (|K12 − K21| = {relative:.3e} · max|K|)")
+            }
         }
     }
 }

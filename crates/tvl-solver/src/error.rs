@@ -16,14 +16,7 @@ pub enum SolveError {
     Singular { track: String, frequency_hz: f64, source: SourceId },
     /// A plugin kind failed: it returned an error, a non-finite value, or a
     /// non-symmetric matrix.
-    Plugin {
-        track: String,
-        plugin: String,
-        kind: String,
-        component: SourceId,
-        frequency_hz: f64,
-        message: String,
-    },
+    Plugin { track: String, plugin: String, kind: String, component: SourceId, frequency_hz: f64, message: String },
     /// The floor velocity needs the footprint area, and the track has no `spread`.
     NoFootprint { track: String, source: SourceId },
     /// A component whose size depends on area (a `layer`, a `mat` given `s` or
@@ -38,7 +31,8 @@ pub enum SolveError {
 }
 
 impl SolveError {
-    /// The statement to point at, if any.
+    /// The statement to point at, if any. (This shadows
+    /// `std::error::Error::source`, which is `None`: no solve error wraps another.)
     pub fn source(&self) -> Option<SourceId> {
         match self {
             SolveError::Singular { source, .. }
@@ -70,26 +64,21 @@ impl fmt::Display for SolveError {
             SolveError::Singular { track, frequency_hz, .. } => {
                 write!(f, "track `{track}`: the dynamic stiffness is singular at {frequency_hz} Hz")
             }
-            SolveError::Plugin { track, plugin, kind, frequency_hz, message, .. } => write!(
-                f,
-                "track `{track}`: plugin `{plugin}`, kind `{kind}` failed at {frequency_hz} Hz: {message}"
-            ),
-            SolveError::NoFootprint { track, .. } => write!(
-                f,
-                "track `{track}` has no `spread`: the floor velocity needs the footprint area"
-            ),
-            SolveError::NeedsSpread { track, .. } => write!(
-                f,
-                "track `{track}`: a component whose size depends on area stands above the `spread` statement"
-            ),
-            SolveError::EmptyBand { track, nominal_hz, .. } => write!(
-                f,
-                "track `{track}`: the {nominal_hz} Hz third-octave band holds no point of the frequency grid"
-            ),
-            SolveError::GridMismatch { track, reference, .. } => write!(
-                f,
-                "tracks `{track}` and `{reference}` are compared but do not share one frequency grid"
-            ),
+            SolveError::Plugin { track, plugin, kind, frequency_hz, message, .. } => {
+                write!(f, "track `{track}`: plugin `{plugin}`, kind `{kind}` failed at {frequency_hz} Hz: {message}")
+            }
+            SolveError::NoFootprint { track, .. } => {
+                write!(f, "track `{track}` has no `spread`: the floor velocity needs the footprint area")
+            }
+            SolveError::NeedsSpread { track, .. } => {
+                write!(f, "track `{track}`: a component whose size depends on area stands above the `spread` statement")
+            }
+            SolveError::EmptyBand { track, nominal_hz, .. } => {
+                write!(f, "track `{track}`: the {nominal_hz} Hz third-octave band holds no point of the frequency grid")
+            }
+            SolveError::GridMismatch { track, reference, .. } => {
+                write!(f, "tracks `{track}` and `{reference}` are compared but do not share one frequency grid")
+            }
             SolveError::InvalidModel { track, message } => write!(f, "track `{track}`: invalid model: {message}"),
         }
     }

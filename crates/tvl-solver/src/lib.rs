@@ -6,9 +6,12 @@
 //! losses. It knows nothing of text: errors point back at statements only through
 //! the IR's opaque [`SourceId`](tvl_parser::ir::SourceId)s.
 //!
-//! [`solve_model`] does everything. For large grids, or to stream, build a
-//! [`Plan`] once per track and call [`Plan::solve_at`] (or [`Plan::floor_at`])
-//! per frequency with one reused [`Work`]; nothing allocates per frequency.
+//! [`solve_model`] does everything. To stream, build a [`Plan`] once per track
+//! and either call [`Plan::solve_at`] (or [`Plan::floor_at`]) per frequency with
+//! one reused [`Work`], or sweep a whole grid with [`Plan::sweep`],
+//! [`Plan::sweep_floor`] or [`Plan::sweep_blocks`] (blocks of [`LANES`]
+//! frequencies, the fast path) with one reused [`SweepWork`]. Nothing allocates
+//! per frequency.
 
 pub mod bands;
 pub mod element;
@@ -16,6 +19,8 @@ pub mod error;
 pub mod plan;
 pub mod solution;
 pub mod spreading;
+pub mod study;
+pub mod sweep;
 pub mod tridiagonal;
 
 pub use num_complex::Complex64;
@@ -23,9 +28,12 @@ pub use num_complex::Complex64;
 pub use bands::{BandLayout, FORCE_REFERENCE, VELOCITY_REFERENCE};
 pub use element::{DynamicStiffness, Element, ElementError, ExternalElement, Rod};
 pub use error::SolveError;
-pub use plan::{Assembled, Floor, FrequencyResult, Plan, PlacedElement, Work};
+pub use plan::{Assembled, Floor, FrequencyResult, PlacedElement, Plan, Work};
 pub use solution::{
-    compare, solve_model, solve_model_with, solve_track, solve_track_with, ComparisonBands, ComparisonSolution,
-    FloorSpectra, ModelSolution, NodeSolution, SolveOptions, TrackBands, TrackSolution,
+    compare, solve_model, solve_model_floor, solve_model_with, solve_track, solve_track_floor, solve_track_with,
+    ComparisonBands, ComparisonSolution, FloorSpectra, ModelSolution, NodeSolution, SolveOptions, TrackBands,
+    TrackSolution,
 };
 pub use spreading::Geometry;
+pub use study::{solve_sweep, SweepComparison, SweepSolution};
+pub use sweep::{Block, SweepWork, LANES};

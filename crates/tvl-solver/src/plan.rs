@@ -28,20 +28,20 @@ pub struct PlacedElement {
 /// The slices of one layer: one rod (equal slices of one material), one area per
 /// slice. Their stiffness per area is computed once per frequency.
 #[derive(Debug, Clone)]
-struct LayerGroup {
-    top: usize,
-    rod: Rod,
+pub(crate) struct LayerGroup {
+    pub(crate) top: usize,
+    pub(crate) rod: Rod,
     /// Area of each slice (at its mid-depth).
-    slice_area: Vec<f64>,
+    pub(crate) slice_area: Vec<f64>,
     /// Sum of the areas of the slices meeting at each of the group's nodes.
-    node_area: Vec<f64>,
+    pub(crate) node_area: Vec<f64>,
 }
 
 #[derive(Debug, Clone, Copy)]
-struct MatLink {
-    top: usize,
-    ki: Complex64,
-    mass: f64,
+pub(crate) struct MatLink {
+    pub(crate) top: usize,
+    pub(crate) ki: Complex64,
+    pub(crate) mass: f64,
 }
 
 /// The floor quantities at one frequency.
@@ -89,27 +89,27 @@ pub struct Work {
 /// A track ready to solve at any frequency.
 #[derive(Debug, Clone)]
 pub struct Plan {
-    track: String,
-    source: SourceId,
-    node_names: Vec<String>,
-    geometry: Geometry,
-    footprint: f64,
-    coupling: Coupling,
-    rock: SourceId,
+    pub(crate) track: String,
+    pub(crate) source: SourceId,
+    pub(crate) node_names: Vec<String>,
+    pub(crate) geometry: Geometry,
+    pub(crate) footprint: f64,
+    pub(crate) coupling: Coupling,
+    pub(crate) rock: SourceId,
     /// ρ_t C_t A_t, N·s/m.
-    rock_impedance: f64,
-    elements: Vec<PlacedElement>,
-    node_mass: Vec<f64>,
-    loads: Vec<Complex64>,
+    pub(crate) rock_impedance: f64,
+    pub(crate) elements: Vec<PlacedElement>,
+    pub(crate) node_mass: Vec<f64>,
+    pub(crate) loads: Vec<Complex64>,
     // The frequency-independent part: K(ω) = diag0 + ω² diag2 on the diagonal
     // and off0 off it, for springs, mass–springs and masses.
-    diag0: Vec<Complex64>,
-    diag2: Vec<f64>,
-    off0: Vec<Complex64>,
-    layers: Vec<LayerGroup>,
-    mats: Vec<MatLink>,
+    pub(crate) diag0: Vec<Complex64>,
+    pub(crate) diag2: Vec<f64>,
+    pub(crate) off0: Vec<Complex64>,
+    pub(crate) layers: Vec<LayerGroup>,
+    pub(crate) mats: Vec<MatLink>,
     /// Indices into `elements` of the plugin elements.
-    externals: Vec<usize>,
+    pub(crate) externals: Vec<usize>,
 }
 
 impl Plan {
@@ -193,7 +193,10 @@ impl Plan {
             }
         }
         let Some((rock, rho_t, cp_t, coupling)) = rock else {
-            return Err(SolveError::InvalidModel { track: name(), message: "the chain does not end with a rock".into() });
+            return Err(SolveError::InvalidModel {
+                track: name(),
+                message: "the chain does not end with a rock".into(),
+            });
         };
         let footprint = geometry.footprint.ok_or(SolveError::NoFootprint { track: name(), source: track.source })?;
 
@@ -252,12 +255,7 @@ impl Plan {
     /// Fresh work vectors for this plan.
     pub fn work(&self) -> Work {
         let n = self.len();
-        Work {
-            diag: vec![ZERO; n],
-            off: vec![ZERO; n.saturating_sub(1)],
-            x: vec![ZERO; n],
-            lu: LuWork::new(n),
-        }
+        Work { diag: vec![ZERO; n], off: vec![ZERO; n.saturating_sub(1)], x: vec![ZERO; n], lu: LuWork::new(n) }
     }
 
     /// Number of nodes, N + 1.
@@ -316,12 +314,7 @@ impl Plan {
     /// Assembles K(ω) into `work` and returns it (no solve).
     pub fn assemble<'w>(&'w self, omega: f64, work: &'w mut Work) -> Result<Assembled<'w>, SolveError> {
         self.assemble_into(omega, omega / std::f64::consts::TAU, work)?;
-        Ok(Assembled {
-            diag: &work.diag,
-            off: &work.off,
-            loads: &self.loads,
-            unknowns: self.unknowns(),
-        })
+        Ok(Assembled { diag: &work.diag, off: &work.off, loads: &self.loads, unknowns: self.unknowns() })
     }
 
     fn unknowns(&self) -> usize {
@@ -351,7 +344,8 @@ impl Plan {
             Coupling::Rigid => {
                 let m = n - 1;
                 work.x[..m].copy_from_slice(&self.loads[..m]);
-                tridiagonal::solve(&work.diag[..m], &work.off, &mut work.x[..m], &mut work.lu).map_err(|_| singular())?;
+                tridiagonal::solve(&work.diag[..m], &work.off, &mut work.x[..m], &mut work.lu)
+                    .map_err(|_| singular())?;
                 work.x[m] = ZERO;
                 let force = if m == 0 { self.loads[0] } else { self.loads[m] - work.off[m - 1] * work.x[m - 1] };
                 self.rigid_floor(omega, force)

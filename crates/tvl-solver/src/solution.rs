@@ -1,6 +1,7 @@
 //! Whole-track and whole-model solves (SPEC §2.5): spectra of every node and of
 //! the floor, band levels, and insertion losses of the comparisons.
 
+use std::f64::consts::TAU;
 use std::num::NonZeroUsize;
 
 use num_complex::Complex64;
@@ -21,6 +22,13 @@ impl Default for SolveOptions {
     /// As many threads as the machine offers.
     fn default() -> Self {
         SolveOptions { threads: std::thread::available_parallelism().unwrap_or(NonZeroUsize::MIN) }
+    }
+}
+
+impl SolveOptions {
+    /// On `threads` threads (at least one).
+    pub fn threads(threads: usize) -> SolveOptions {
+        SolveOptions { threads: NonZeroUsize::new(threads).unwrap_or(NonZeroUsize::MIN) }
     }
 }
 
@@ -120,6 +128,17 @@ pub fn solve_track(track: &Track) -> Result<TrackSolution, SolveError> {
 
 /// Solves one track over its grid.
 pub fn solve_track_with(track: &Track, options: SolveOptions) -> Result<TrackSolution, SolveError> {
+    solve_track_keeping(track, options, true)
+}
+
+/// As [`solve_track_with`] for the floor only: the same floor spectra and bands,
+/// but no back substitution and [`NodeSolution::displacement`] left empty (all a
+/// band table or an insertion loss needs, at a fraction of the memory).
+pub fn solve_track_floor(track: &Track, options: SolveOptions) -> Result<TrackSolution, SolveError> {
+    solve_track_keeping(track, options, false)
+}
+
+fn solve_track_keeping(track: &Track, options: SolveOptions, displacements: bool) -> Result<TrackSolution, SolveError> {
     let plan = Plan::new(track)?;
     let frequency_hz = track.grid.frequencies();
     let layout = BandLayout::new(&track.bands, &frequency_hz).map_err(|band| SolveError::EmptyBand {
@@ -130,12 +149,12 @@ pub fn solve_track_with(track: &Track, options: SolveOptions) -> Result<TrackSol
     })?;
     let nf = frequency_hz.len();
     let z = Complex64::new(0.0, 0.0);
-    let mut displacement: Vec<Vec<Complex64>> = (0..plan.len()).map(|_| vec![z; nf]).collect();
-    let mut floor =
-        FloorSpectra { force: vec![z; nf], velocity: vec![z; nf], acceleration: vec![z; nf] };
+    let kept = if displacements { nf } else { 0 };
+    let mut displacement: Vec<Vec<Complex64>> = (0..plan.len()).map(|_| vec![z; kept]).collect();
+    let mut floor = FloorSpectra { force: vec![z; nf], velocity: vec![z; nf], acceleration: vec![z; nf] };
     {
         let out = Outputs {
-            nodes: displacement.iter_mut().map(|d| &mut d[..]).collect(),
+            nodes: if displacements { displacement.iter_mut().map(|d| &mut d[..]).collect() } else { vec![] },
             force: &mut floor.force,
             velocity: &mut floor.velocity,
             acceleration: &mut floor.acceleration,
@@ -203,10 +222,14 @@ impl<'a> Outputs<'a> {
 }
 
 fn fill_parallel(plan: &Plan, hz: &[f64], out: Outputs<'_>, threads: usize) -> Result<(), SolveError> {
+    let d_omega = if hz.len() > 1 { TAU * (hz[hz.len() - 1] - hz[0]) / (hz.len() - 1) as f64 } else { 0.0 };
     if threads <= 1 {
-        return fill(plan, hz, out);
+        return fill(plan, hz, d_omega, out);
     }
-    let chunk = hz.len().div_ceil(threads);
+    // Chunks of whole reseed periods, so that blocks, phasor seeds and hence the
+    // results do not depend on the thread count.
+    let period = crate::sweep::RESEED_POINTS;
+    let chunk = hz.len().div_ceil(threads).div_ceil(period) * period;
     let mut parts = Vec::with_capacity(threads);
     let (mut rest, mut rest_hz) = (out, hz);
     while rest_hz.len() > chunk {
@@ -217,26 +240,35 @@ fn fill_parallel(plan: &Plan, hz: &[f64], out: Outputs<'_>, threads: usize) -> R
     }
     parts.push((rest, rest_hz));
     let results: Vec<Result<(), SolveError>> = std::thread::scope(|s| {
-        let handles: Vec<_> = parts.into_iter().map(|(o, f)| s.spawn(move || fill(plan, f, o))).collect();
+        let handles: Vec<_> = parts.into_iter().map(|(o, f)| s.spawn(move || fill(plan, f, d_omega, o))).collect();
         handles.into_iter().map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))).collect()
     });
     // The error at the lowest frequency wins, whatever the thread count.
     results.into_iter().collect()
 }
 
-fn fill(plan: &Plan, hz: &[f64], mut out: Outputs<'_>) -> Result<(), SolveError> {
-    let mut work = plan.work();
-    for (i, &f) in hz.iter().enumerate() {
-        let omega = std::f64::consts::TAU * f;
-        let r = plan.solve_at_hz(omega, f, &mut work)?;
-        for (node, u) in out.nodes.iter_mut().zip(r.displacement) {
-            node[i] = *u;
+/// Sweeps `hz` into `out` (all nodes when `out.nodes` is not empty, else the
+/// floor only).
+fn fill(plan: &Plan, hz: &[f64], d_omega: f64, mut out: Outputs<'_>) -> Result<(), SolveError> {
+    let mut work = plan.sweep_work();
+    let full = !out.nodes.is_empty();
+    let mut sink = |b: &crate::sweep::Block<'_>| {
+        let r = b.first..b.first + b.len;
+        for (j, node) in out.nodes.iter_mut().enumerate() {
+            b.copy_displacement(j, &mut node[r.clone()]);
         }
-        out.force[i] = r.floor.force;
-        out.velocity[i] = r.floor.velocity;
-        out.acceleration[i] = r.floor.acceleration;
+        for l in 0..b.len {
+            let f = b.floor(l);
+            out.force[b.first + l] = f.force;
+            out.velocity[b.first + l] = f.velocity;
+            out.acceleration[b.first + l] = f.acceleration;
+        }
+    };
+    if full {
+        plan.sweep_with_step::<true>(hz, d_omega, &mut work, &mut sink)
+    } else {
+        plan.sweep_with_step::<false>(hz, d_omega, &mut work, &mut sink)
     }
-    Ok(())
 }
 
 /// Solves every track and every comparison of a model with the default options.
@@ -246,16 +278,19 @@ pub fn solve_model(model: &Model) -> Result<ModelSolution, SolveError> {
 
 /// Solves every track and every comparison of a model.
 pub fn solve_model_with(model: &Model, options: SolveOptions) -> Result<ModelSolution, SolveError> {
-    let tracks = model
-        .tracks
-        .iter()
-        .map(|t| solve_track_with(t, options))
-        .collect::<Result<Vec<_>, _>>()?;
-    let comparisons = model
-        .comparisons
-        .iter()
-        .map(|c| compare(&tracks, c))
-        .collect::<Result<Vec<_>, _>>()?;
+    solve_model_keeping(model, options, true)
+}
+
+/// As [`solve_model_with`] for the floors only (see [`solve_track_floor`]):
+/// band levels and insertion losses are the same, node displacements empty.
+pub fn solve_model_floor(model: &Model, options: SolveOptions) -> Result<ModelSolution, SolveError> {
+    solve_model_keeping(model, options, false)
+}
+
+fn solve_model_keeping(model: &Model, options: SolveOptions, displacements: bool) -> Result<ModelSolution, SolveError> {
+    let tracks =
+        model.tracks.iter().map(|t| solve_track_keeping(t, options, displacements)).collect::<Result<Vec<_>, _>>()?;
+    let comparisons = model.comparisons.iter().map(|c| compare(&tracks, c)).collect::<Result<Vec<_>, _>>()?;
     Ok(ModelSolution { tracks, comparisons })
 }
 
@@ -273,9 +308,8 @@ pub fn compare(tracks: &[TrackSolution], c: &Comparison) -> Result<ComparisonSol
         x.iter().zip(y).map(|(xr, xt)| 20.0 * (xr.norm() / xt.norm()).log10()).collect()
     };
     let layout = t.bands.layout.clone();
-    let band_il = |rr: &[f64], rt: &[f64]| -> Vec<f64> {
-        rr.iter().zip(rt).map(|(a, b)| 20.0 * (a / b).log10()).collect()
-    };
+    let band_il =
+        |rr: &[f64], rt: &[f64]| -> Vec<f64> { rr.iter().zip(rt).map(|(a, b)| 20.0 * (a / b).log10()).collect() };
     let (r_force, r_acc) = if r.bands.layout == layout {
         (r.bands.floor_force_rms.clone(), r.bands.floor_acceleration_rms.clone())
     } else {

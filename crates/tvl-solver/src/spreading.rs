@@ -84,10 +84,7 @@ impl Geometry {
         if !matches!(track.components.last().map(|c| &c.kind), Some(ComponentKind::Rock { .. })) {
             return Err(invalid("the chain does not end with a rock".into()));
         }
-        let node_area = node_depth
-            .iter()
-            .map(|d| d.and_then(|d| track.spread.map(|s| s.area_at(d))))
-            .collect();
+        let node_area = node_depth.iter().map(|d| d.and_then(|d| track.spread.map(|s| s.area_at(d)))).collect();
         let footprint = match (track.spread, node_depth[n_nodes - 1]) {
             (Some(s), Some(d)) => Some(s.area_at(d)),
             _ => None,

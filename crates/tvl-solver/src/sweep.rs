@@ -1,0 +1,584 @@
+//! The fast path over a frequency grid: frequencies are processed in blocks of
+//! [`LANES`], every per-node quantity stored as a structure of arrays over the
+//! block's frequencies, so that assembly, the pivoted elimination (branch-free:
+//! both candidate rows are formed and one is selected per lane) and the back
+//! substitution run as independent chains the CPU overlaps and the compiler
+//! vectorises. On a uniformly spaced block a layer's phasor e^{−iωa} costs one
+//! complex multiplication per frequency: e^{−iω_b a} · e^{−i l Δω a}, with the
+//! second factor tabulated once per sweep and the first advanced from block to
+//! block by one more product, recomputed directly every [`RESEED_BLOCKS`] blocks.
+//!
+//! Any block with an anomaly (a zero or tiny pivot, a non-finite value, a plugin
+//! error) is redone frequency by frequency with [`Plan::solve_at`], which is the
+//! reference path and names the error at the lowest frequency.
+
+use std::f64::consts::TAU;
+use std::ops::{Add, Mul, Neg, Sub};
+
+use num_complex::Complex64;
+use tvl_parser::ir::Coupling;
+
+use crate::element::{mat_kernel, phasor, x_cot_csc_phasor, x_cot_csc_series_kernel, Arith, Element, ROD_SERIES_BELOW};
+use crate::error::SolveError;
+use crate::plan::{Floor, FrequencyResult, Plan};
+
+/// Frequencies solved together in one block.
+pub const LANES: usize = 8;
+
+/// On a uniform grid, a block's base phasor e^{−iω_b a} is the previous block's
+/// times e^{−i LANES Δω a} for this many blocks, then computed afresh (so the
+/// rounding of at most this many products stays below 1e-14 relative). Seeds
+/// fall on block indices that are multiples of it, so that a grid split into
+/// chunks of [`RESEED_POINTS`] gives bit-identical results.
+const RESEED_BLOCKS: usize = 16;
+
+/// Frequencies between two direct computations of the phasors.
+pub(crate) const RESEED_POINTS: usize = RESEED_BLOCKS * LANES;
+
+/// How a block gets its layers' phasors z = e^{−iωa}.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Phasors {
+    /// Directly at every lane (the block is not uniformly spaced).
+    PerLane,
+    /// z_l = e^{−iω_b a} · e^{−i l Δω a}, the first factor computed directly.
+    Seed,
+    /// As `Seed`, the first factor advanced from the previous block's.
+    Advance,
+}
+
+type Re = [f64; LANES];
+
+/// A complex number per lane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Cx {
+    re: Re,
+    im: Re,
+}
+
+#[inline(always)]
+fn lanes(f: impl Fn(usize) -> f64) -> Re {
+    std::array::from_fn(f)
+}
+
+impl Cx {
+    const ZERO: Cx = Cx { re: [0.0; LANES], im: [0.0; LANES] };
+
+    #[inline(always)]
+    fn splat(c: Complex64) -> Cx {
+        Cx { re: [c.re; LANES], im: [c.im; LANES] }
+    }
+
+    #[inline(always)]
+    fn get(&self, l: usize) -> Complex64 {
+        Complex64::new(self.re[l], self.im[l])
+    }
+
+    #[inline(always)]
+    fn set(&mut self, l: usize, c: Complex64) {
+        self.re[l] = c.re;
+        self.im[l] = c.im;
+    }
+
+    /// self · c with c one complex number.
+    #[inline(always)]
+    fn mul_c(self, c: Complex64) -> Cx {
+        Cx {
+            re: lanes(|l| self.re[l] * c.re - self.im[l] * c.im),
+            im: lanes(|l| self.re[l] * c.im + self.im[l] * c.re),
+        }
+    }
+
+    /// |re| + |im| per lane (LAPACK's CABS1, the pivot measure).
+    #[inline(always)]
+    fn cabs1(&self) -> Re {
+        lanes(|l| self.re[l].abs() + self.im[l].abs())
+    }
+
+    /// Per lane `if m { a } else { b }`.
+    #[inline(always)]
+    fn select(m: &[bool; LANES], a: Cx, b: Cx) -> Cx {
+        Cx { re: lanes(|l| if m[l] { a.re[l] } else { b.re[l] }), im: lanes(|l| if m[l] { a.im[l] } else { b.im[l] }) }
+    }
+
+    /// 1/self, and per lane whether |self|² was a normal number (so the
+    /// reciprocal is accurate and the pivot not zero).
+    #[inline(always)]
+    fn recip_checked(self) -> (Cx, [bool; LANES]) {
+        let s = lanes(|l| self.re[l] * self.re[l] + self.im[l] * self.im[l]);
+        let ok = std::array::from_fn(|l| s[l] >= f64::MIN_POSITIVE && s[l] <= f64::MAX);
+        let r = lanes(|l| 1.0 / s[l]);
+        (Cx { re: lanes(|l| self.re[l] * r[l]), im: lanes(|l| -self.im[l] * r[l]) }, ok)
+    }
+
+    #[inline(always)]
+    fn sum(&self, valid: usize) -> f64 {
+        (0..valid).map(|l| self.re[l] + self.im[l]).sum()
+    }
+}
+
+impl Add for Cx {
+    type Output = Cx;
+    #[inline(always)]
+    fn add(self, o: Cx) -> Cx {
+        Cx { re: lanes(|l| self.re[l] + o.re[l]), im: lanes(|l| self.im[l] + o.im[l]) }
+    }
+}
+
+impl Sub for Cx {
+    type Output = Cx;
+    #[inline(always)]
+    fn sub(self, o: Cx) -> Cx {
+        Cx { re: lanes(|l| self.re[l] - o.re[l]), im: lanes(|l| self.im[l] - o.im[l]) }
+    }
+}
+
+impl Mul for Cx {
+    type Output = Cx;
+    #[inline(always)]
+    fn mul(self, o: Cx) -> Cx {
+        Cx {
+            re: lanes(|l| self.re[l] * o.re[l] - self.im[l] * o.im[l]),
+            im: lanes(|l| self.re[l] * o.im[l] + self.im[l] * o.re[l]),
+        }
+    }
+}
+
+impl Mul<f64> for Cx {
+    type Output = Cx;
+    #[inline(always)]
+    fn mul(self, r: f64) -> Cx {
+        Cx { re: lanes(|l| self.re[l] * r), im: lanes(|l| self.im[l] * r) }
+    }
+}
+
+impl Add<f64> for Cx {
+    type Output = Cx;
+    #[inline(always)]
+    fn add(self, r: f64) -> Cx {
+        Cx { re: lanes(|l| self.re[l] + r), im: self.im }
+    }
+}
+
+impl Neg for Cx {
+    type Output = Cx;
+    #[inline(always)]
+    fn neg(self) -> Cx {
+        Cx { re: lanes(|l| -self.re[l]), im: lanes(|l| -self.im[l]) }
+    }
+}
+
+impl Arith for Cx {
+    #[inline(always)]
+    fn mul_i(self) -> Cx {
+        Cx { re: lanes(|l| -self.im[l]), im: self.re }
+    }
+    #[inline(always)]
+    fn recip(self) -> Cx {
+        self.recip_checked().0
+    }
+}
+
+/// Work space of a sweep: the block's assembled system, its factors and its
+/// solution. Allocate once per plan (and per thread) with [`Plan::sweep_work`].
+#[derive(Debug, Clone)]
+pub struct SweepWork {
+    omega: Re,
+    hz: Re,
+    diag: Vec<Cx>,
+    off: Vec<Cx>,
+    inv_d: Vec<Cx>,
+    du: Vec<Cx>,
+    du2: Vec<Cx>,
+    x: Vec<Cx>,
+    /// Whether any lane interchanged rows k and k+1 (so `du2[k]` is in use).
+    swapped: Vec<bool>,
+    floor: [Cx; 3],
+    /// Per layer group: e^{−i l Δω a} for l = 0 … LANES−1.
+    steps: Vec<Cx>,
+    /// The Δω the `steps` were computed for.
+    step_omega: f64,
+    /// Per layer group: e^{−iω_b a} of the current block and e^{−i LANES Δω a}.
+    base: Vec<Complex64>,
+    jump: Vec<Complex64>,
+    /// Blocks since `base` was last computed directly, and that block's ω_b.
+    base_age: usize,
+    base_omega: f64,
+    scalar: crate::plan::Work,
+    scratch: Vec<Complex64>,
+}
+
+/// One solved block of consecutive frequencies of a sweep.
+#[derive(Debug, Clone, Copy)]
+pub struct Block<'w> {
+    /// Index of the block's first frequency in the swept slice.
+    pub first: usize,
+    /// Number of frequencies in the block (≤ [`LANES`]).
+    pub len: usize,
+    work: &'w SweepWork,
+    full: bool,
+}
+
+impl<'w> Block<'w> {
+    /// Angular frequency of lane `l`, rad/s.
+    pub fn omega(&self, l: usize) -> f64 {
+        self.work.omega[l]
+    }
+
+    /// Frequency of lane `l`, Hz.
+    pub fn frequency_hz(&self, l: usize) -> f64 {
+        self.work.hz[l]
+    }
+
+    /// Displacement of `node` at lane `l` (only in a full sweep).
+    pub fn displacement(&self, node: usize, l: usize) -> Complex64 {
+        assert!(self.full, "a floor-only sweep keeps no displacements");
+        self.work.x[node].get(l)
+    }
+
+    /// Copies the displacement of `node` over the block's lanes into `out[..len]`.
+    pub fn copy_displacement(&self, node: usize, out: &mut [Complex64]) {
+        assert!(self.full, "a floor-only sweep keeps no displacements");
+        let x = &self.work.x[node];
+        for (l, o) in out[..self.len].iter_mut().enumerate() {
+            *o = Complex64::new(x.re[l], x.im[l]);
+        }
+    }
+
+    /// The floor quantities at lane `l`.
+    pub fn floor(&self, l: usize) -> Floor {
+        let [f, v, a] = &self.work.floor;
+        Floor { force: f.get(l), velocity: v.get(l), acceleration: a.get(l) }
+    }
+}
+
+impl Plan {
+    /// Work space for [`Plan::sweep_blocks`], [`Plan::sweep`] and [`Plan::sweep_floor`].
+    pub fn sweep_work(&self) -> SweepWork {
+        let n = self.len();
+        SweepWork {
+            omega: [0.0; LANES],
+            hz: [0.0; LANES],
+            diag: vec![Cx::ZERO; n],
+            off: vec![Cx::ZERO; n.saturating_sub(1)],
+            inv_d: vec![Cx::ZERO; n],
+            du: vec![Cx::ZERO; n],
+            du2: vec![Cx::ZERO; n],
+            x: vec![Cx::ZERO; n],
+            swapped: vec![false; n],
+            floor: [Cx::ZERO; 3],
+            steps: vec![Cx::ZERO; self.layers.len()],
+            step_omega: f64::NAN,
+            base: vec![Complex64::new(0.0, 0.0); self.layers.len()],
+            jump: vec![Complex64::new(0.0, 0.0); self.layers.len()],
+            base_age: usize::MAX,
+            base_omega: f64::NAN,
+            scalar: self.work(),
+            scratch: vec![Complex64::new(0.0, 0.0); n],
+        }
+    }
+
+    /// Solves at every frequency of `frequencies_hz` (Hz, in the order given;
+    /// fastest when ascending and uniformly spaced), handing each solved block to
+    /// `sink` in order. Stops at the first error, which is the one at the lowest
+    /// index. Does not allocate.
+    pub fn sweep_blocks(
+        &self,
+        frequencies_hz: &[f64],
+        work: &mut SweepWork,
+        sink: impl FnMut(&Block<'_>),
+    ) -> Result<(), SolveError> {
+        self.sweep_impl::<true>(frequencies_hz, work, sink)
+    }
+
+    /// As [`Plan::sweep_blocks`], one frequency at a time: `sink(index, result)`.
+    pub fn sweep(
+        &self,
+        frequencies_hz: &[f64],
+        work: &mut SweepWork,
+        mut sink: impl FnMut(usize, FrequencyResult<'_>),
+    ) -> Result<(), SolveError> {
+        let mut scratch = std::mem::take(&mut work.scratch);
+        let r = self.sweep_impl::<true>(frequencies_hz, work, |b| {
+            for l in 0..b.len {
+                for (j, s) in scratch.iter_mut().enumerate() {
+                    *s = b.displacement(j, l);
+                }
+                sink(b.first + l, FrequencyResult { displacement: &scratch, floor: b.floor(l) });
+            }
+        });
+        work.scratch = scratch;
+        r
+    }
+
+    /// Only the floor quantities at every frequency: `sink(index, floor)`. Skips
+    /// the back substitution.
+    pub fn sweep_floor(
+        &self,
+        frequencies_hz: &[f64],
+        work: &mut SweepWork,
+        mut sink: impl FnMut(usize, Floor),
+    ) -> Result<(), SolveError> {
+        self.sweep_impl::<false>(frequencies_hz, work, |b| {
+            for l in 0..b.len {
+                sink(b.first + l, b.floor(l));
+            }
+        })
+    }
+
+    fn sweep_impl<const FULL: bool>(
+        &self,
+        hz: &[f64],
+        work: &mut SweepWork,
+        sink: impl FnMut(&Block<'_>),
+    ) -> Result<(), SolveError> {
+        // The step of a uniform grid, for the phasor tables.
+        let d_omega = if hz.len() > 1 { TAU * (hz[hz.len() - 1] - hz[0]) / (hz.len() - 1) as f64 } else { 0.0 };
+        self.sweep_with_step::<FULL>(hz, d_omega, work, sink)
+    }
+
+    /// The sweep with the angular step Δω of a uniform grid given (a part of a
+    /// grid swept on its own gets the whole grid's step, and so the same results).
+    pub(crate) fn sweep_with_step<const FULL: bool>(
+        &self,
+        hz: &[f64],
+        d_omega: f64,
+        work: &mut SweepWork,
+        mut sink: impl FnMut(&Block<'_>),
+    ) -> Result<(), SolveError> {
+        if hz.is_empty() {
+            return Ok(());
+        }
+        if d_omega != work.step_omega {
+            for ((g, s), j) in self.layers.iter().zip(work.steps.iter_mut()).zip(work.jump.iter_mut()) {
+                for l in 0..LANES {
+                    s.set(l, phasor(g.rod.slowness * (l as f64 * d_omega)));
+                }
+                *j = phasor(g.rod.slowness * (LANES as f64 * d_omega));
+            }
+            work.step_omega = d_omega;
+        }
+        work.base_age = usize::MAX;
+        for (b, chunk) in hz.chunks(LANES).enumerate() {
+            let len = chunk.len();
+            for l in 0..LANES {
+                work.hz[l] = chunk[l.min(len - 1)];
+                work.omega[l] = TAU * work.hz[l];
+            }
+            let w0 = work.omega[0];
+            let close = |w: f64, expected: f64| (w - expected).abs() <= 8.0 * f64::EPSILON * w.abs();
+            let phasors = if !(1..len).all(|l| close(work.omega[l], w0 + l as f64 * d_omega)) {
+                Phasors::PerLane
+            } else if b % RESEED_BLOCKS != 0
+                && work.base_age < RESEED_BLOCKS
+                && close(w0, work.base_omega + LANES as f64 * d_omega)
+            {
+                work.base_age += 1;
+                Phasors::Advance
+            } else {
+                work.base_age = 0;
+                Phasors::Seed
+            };
+            work.base_omega = w0;
+            if !self.block::<FULL>(work, phasors) {
+                work.base_age = usize::MAX;
+                self.block_scalar::<FULL>(work, len)?;
+            }
+            sink(&Block { first: b * LANES, len, work, full: FULL });
+        }
+        Ok(())
+    }
+
+    /// Assembles and solves one block; `false` on any anomaly.
+    #[inline(never)]
+    fn block<const FULL: bool>(&self, work: &mut SweepWork, phasors: Phasors) -> bool {
+        let omega = work.omega;
+        let w2 = lanes(|l| omega[l] * omega[l]);
+        let n = self.len();
+        let SweepWork { diag, off, inv_d, du, du2, x, swapped, steps, base, jump, .. } = work;
+        // Frequency-independent part and masses.
+        for ((d, d0), m) in diag.iter_mut().zip(&self.diag0).zip(&self.diag2) {
+            *d = Cx { re: lanes(|l| d0.re + w2[l] * m), im: [d0.im; LANES] };
+        }
+        for (o, o0) in off.iter_mut().zip(&self.off0) {
+            *o = Cx::splat(*o0);
+        }
+        // Layers: one x·cot x, x·csc x per layer and lane, scaled per slice.
+        for (((g, step), base), jump) in self.layers.iter().zip(steps.iter()).zip(base.iter_mut()).zip(jump.iter()) {
+            let a = g.rod.slowness;
+            let xs = Cx { re: lanes(|l| omega[l] * a.re), im: lanes(|l| omega[l] * a.im) };
+            let z = match phasors {
+                Phasors::PerLane => {
+                    let mut z = Cx::ZERO;
+                    for l in 0..LANES {
+                        z.set(l, phasor(xs.get(l)));
+                    }
+                    z
+                }
+                Phasors::Seed | Phasors::Advance => {
+                    *base = if phasors == Phasors::Seed { phasor(a * omega[0]) } else { *base * *jump };
+                    if base.re.abs() + base.im.abs() < 1e-290 {
+                        *base = Complex64::new(0.0, 0.0);
+                    }
+                    step.mul_c(*base)
+                }
+            };
+            let small: [bool; LANES] = std::array::from_fn(|l| {
+                xs.re[l] * xs.re[l] + xs.im[l] * xs.im[l] < ROD_SERIES_BELOW * ROD_SERIES_BELOW
+            });
+            let (xcot, xcsc) = if small.iter().all(|&s| s) {
+                x_cot_csc_series_kernel(xs)
+            } else if !small.iter().any(|&s| s) {
+                x_cot_csc_phasor(xs, z)
+            } else {
+                let (pc, ps) = x_cot_csc_phasor(xs, z);
+                let (sc, ss) = x_cot_csc_series_kernel(xs);
+                (Cx::select(&small, sc, pc), Cx::select(&small, ss, ps))
+            };
+            let p = xcot.mul_c(g.rod.e_over_h);
+            let q = -xcsc.mul_c(g.rod.e_over_h);
+            for (o, a) in off[g.top..].iter_mut().zip(&g.slice_area) {
+                *o = q * *a;
+            }
+            for (d, a) in diag[g.top..].iter_mut().zip(&g.node_area) {
+                *d = *d + p * *a;
+            }
+        }
+        for m in &self.mats {
+            let mw2 = Cx { re: lanes(|l| m.mass * w2[l]), im: [0.0; LANES] };
+            let (k11, k12) = mat_kernel(Cx::splat(m.ki), mw2);
+            diag[m.top] = diag[m.top] + k11;
+            diag[m.top + 1] = diag[m.top + 1] + k11;
+            off[m.top] = k12;
+        }
+        for &i in &self.externals {
+            let e = &self.elements[i];
+            let Element::External(ext) = &e.element else { unreachable!("externals index plugin elements") };
+            for (l, &w) in omega.iter().enumerate() {
+                let Ok(k) = ext.stiffness(w) else { return false };
+                let (d0, d1, o) = (diag[e.top].get(l), diag[e.top + 1].get(l), off[e.top].get(l));
+                diag[e.top].set(l, d0 + k[0][0]);
+                diag[e.top + 1].set(l, d1 + k[1][1]);
+                off[e.top].set(l, o + k[0][1]);
+            }
+        }
+        let dashpot = self.coupling == Coupling::Dashpot;
+        if dashpot {
+            let z = self.rock_impedance;
+            diag[n - 1].im = lanes(|l| diag[n - 1].im[l] + omega[l] * z);
+        }
+        let check: f64 = diag.iter().chain(off.iter()).map(|k| k.sum(LANES)).sum();
+        if !check.is_finite() {
+            return false;
+        }
+
+        // LU with partial pivoting, as ?gtsv, branch-free over the lanes.
+        let m = if dashpot { n } else { n - 1 };
+        let mut ok = [true; LANES];
+        let mut last = Cx::ZERO;
+        if m > 0 {
+            let mut cd = diag[0];
+            let mut cu = if m > 1 { off[0] } else { Cx::ZERO };
+            let mut cb = Cx::splat(self.loads[0]);
+            for k in 0..m - 1 {
+                let l = off[k];
+                let d1 = diag[k + 1];
+                let u1 = if k + 2 < m { off[k + 1] } else { Cx::ZERO };
+                let b1 = Cx::splat(self.loads[k + 1]);
+                let (ad, al) = (cd.cabs1(), l.cabs1());
+                let swap: [bool; LANES] = std::array::from_fn(|i| ad[i] < al[i]);
+                if !swap.iter().any(|&s| s) {
+                    // No lane interchanges rows (the common case).
+                    let (inv, good) = cd.recip_checked();
+                    let mult = l * inv;
+                    ok = std::array::from_fn(|i| ok[i] & good[i]);
+                    if FULL {
+                        inv_d[k] = inv;
+                        du[k] = cu;
+                        x[k] = cb;
+                        swapped[k] = false;
+                    }
+                    cd = d1 - mult * cu;
+                    cu = u1;
+                    cb = b1 - mult * cb;
+                    continue;
+                }
+                let (inv, good) = Cx::select(&swap, l, cd).recip_checked();
+                let mult = Cx::select(&swap, cd, l) * inv;
+                let t_u = Cx::select(&swap, d1, cu);
+                let t_u2 = Cx::select(&swap, u1, Cx::ZERO);
+                let t_b = Cx::select(&swap, b1, cb);
+                let b_d = Cx::select(&swap, cu, d1);
+                let b_u = Cx::select(&swap, Cx::ZERO, u1);
+                let b_b = Cx::select(&swap, cb, b1);
+                ok = std::array::from_fn(|i| ok[i] & good[i]);
+                if FULL {
+                    inv_d[k] = inv;
+                    du[k] = t_u;
+                    du2[k] = t_u2;
+                    x[k] = t_b;
+                    swapped[k] = true;
+                }
+                cd = b_d - mult * t_u;
+                cu = b_u - mult * t_u2;
+                cb = b_b - mult * t_b;
+            }
+            let (inv, good) = cd.recip_checked();
+            ok = std::array::from_fn(|i| ok[i] & good[i]);
+            last = cb * inv;
+            if FULL {
+                x[m - 1] = last;
+                if m > 1 {
+                    x[m - 2] = (x[m - 2] - du[m - 2] * x[m - 1]) * inv_d[m - 2];
+                }
+                for i in (0..m.saturating_sub(2)).rev() {
+                    x[i] = if swapped[i] {
+                        (x[i] - du[i] * x[i + 1] - du2[i] * x[i + 2]) * inv_d[i]
+                    } else {
+                        (x[i] - du[i] * x[i + 1]) * inv_d[i]
+                    };
+                }
+            }
+        }
+        if !ok.iter().take(LANES).all(|&g| g) {
+            return false;
+        }
+        let iw = Cx { re: [0.0; LANES], im: omega };
+        let (force, velocity) = if dashpot {
+            let v = iw * last;
+            (v * self.rock_impedance, v)
+        } else {
+            if FULL {
+                x[n - 1] = Cx::ZERO;
+            }
+            let f = if m == 0 { Cx::splat(self.loads[0]) } else { Cx::splat(self.loads[m]) - off[m - 1] * last };
+            (f, f * (1.0 / self.rock_impedance))
+        };
+        work.floor = [force, velocity, iw * velocity];
+        let mut check = force.sum(LANES) + velocity.sum(LANES);
+        if FULL {
+            check += work.x.iter().map(|u| u.sum(LANES)).sum::<f64>();
+        }
+        check.is_finite()
+    }
+
+    /// The block redone frequency by frequency on the reference path.
+    #[cold]
+    fn block_scalar<const FULL: bool>(&self, work: &mut SweepWork, len: usize) -> Result<(), SolveError> {
+        for l in 0..len {
+            let (omega, hz) = (work.omega[l], work.hz[l]);
+            let floor = if FULL {
+                let r = self.solve_at_hz(omega, hz, &mut work.scalar)?;
+                for (x, u) in work.x.iter_mut().zip(r.displacement) {
+                    x.set(l, *u);
+                }
+                r.floor
+            } else {
+                self.floor_at_hz(omega, hz, &mut work.scalar)?
+            };
+            work.floor[0].set(l, floor.force);
+            work.floor[1].set(l, floor.velocity);
+            work.floor[2].set(l, floor.acceleration);
+        }
+        Ok(())
+    }
+}
