@@ -63,6 +63,8 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
         let n = src.checked.diagnostics.iter().filter(|d| d.is_error()).count();
         if n > 0 {
             eprintln!("{}: {n} error{}; nothing solved", src.name, if n == 1 { "" } else { "s" });
+        } else {
+            eprintln!("{}: nothing solved: components of plugin kinds were not loaded", src.name);
         }
         return 1;
     };

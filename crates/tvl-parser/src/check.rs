@@ -490,11 +490,14 @@ fn unit_for_dimension(text: &str, want: Dimension, pname: &str, help: Option<&st
         return None;
     }
     let n = text.chars().count();
-    let best = units
-        .iter()
-        .map(|u| (*u, crate::diagnostic::edit_distance(text, u)))
-        .filter(|&(_, d)| d <= 2 && d < n)
-        .min_by_key(|&(_, d)| d);
+    // Case first (`mpa` is `MPa`, not `Pa`), then spelling.
+    let best = units.iter().find(|u| u.eq_ignore_ascii_case(text)).map(|u| (*u, 0)).or_else(|| {
+        units
+            .iter()
+            .map(|u| (*u, crate::diagnostic::edit_distance(&text.to_lowercase(), &u.to_lowercase())))
+            .filter(|&(_, d)| d <= 2 && d < n)
+            .min_by_key(|&(_, d)| d)
+    });
     let what = subject(pname, want);
     match best {
         Some((u, _)) if help.is_some_and(|h| h.contains(&format!("`{u}`"))) => None,
@@ -1125,6 +1128,8 @@ fn lower_track(
     // The validated values and schema of each lowered component, for sweeps.
     let mut comp_values: Vec<(Values, &KindSchema, Span)> = Vec::new();
     let mut sweep_stmts: Vec<&Stmt> = Vec::new();
+    // The missing-`spread` error is given once, at the first component needing it.
+    let mut spread_reported = false;
     // Components that were written but could not be lowered (unknown kind, bad
     // parameters): loads on them, and checks of where the nodes fall, would
     // only repeat their errors.
@@ -1245,7 +1250,8 @@ fn lower_track(
                     NeedsSpread::When(ps) => ps.iter().any(|p| v.given(schema, p)),
                 };
                 // A `spread` that stands but did not check has its own error.
-                if needs && spread_span.is_none() && !broken_before(s.span) {
+                if needs && spread_span.is_none() && !broken_before(s.span) && !spread_reported {
+                    spread_reported = true;
                     cx.push(
                         Diagnostic::new(Code::Structure, at, format!("{owner} needs the load spreading, but no `spread` stands before it"))
                             .with_label("area unknown here")
@@ -1473,6 +1479,17 @@ fn lower_track(
         let phase = v.get(load_schema, "phase").unwrap_or(0.0);
         let src = cx.source(s.span);
         loads.push(ir::Load { component: ci, node, amplitude: amp, phase, source: src });
+    }
+    if ok && spread.is_none() && spread_span.is_none() && block.broken.is_empty() {
+        cx.push(
+            Diagnostic::new(Code::Structure, header_span, format!("track `{track_name}` has no `spread`"))
+                .with_label("footprint unknown")
+                .with_help(
+                    "the floor velocity v = F/(ρ C A) needs the footprint area: add e.g. \
+                     `spread angle=26.6deg length=2.6m width=0.3m` below the sleeper (`angle=0deg area=…` for a plain column)",
+                ),
+        );
+        ok = false;
     }
     if ok && loads.is_empty() && block.broken.is_empty() {
         cx.push(

@@ -278,7 +278,7 @@ impl Registry {
                 ParamSchema::q("thickness", D::LENGTH, "mat thickness").positive(),
                 ParamSchema::q("s", D::BED_MODULUS, "bed modulus (static stiffness per area)").positive(),
                 ParamSchema::q("k", D::STIFFNESS, "total static stiffness").positive(),
-                ParamSchema::q("rho", D::DENSITY, "mass density").non_negative(),
+                ParamSchema::q("rho", D::DENSITY, "mass density").positive(),
                 ParamSchema::q("mass", D::MASS, "total mass").default(0.0).non_negative(),
                 damp[0].clone(),
                 damp[1].clone(),
@@ -289,7 +289,7 @@ impl Registry {
                 alt(&[&["damp"], &["loss"]], false),
             ],
             has_thickness: true,
-            needs_spread: NeedsSpread::Always,
+            needs_spread: NeedsSpread::When(vec!["s".into(), "rho".into()]),
             origin: Origin::Builtin,
         });
         add(KindSchema {

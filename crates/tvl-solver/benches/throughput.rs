@@ -1,0 +1,100 @@
+//! Solve throughput, in element-frequency evaluations per second (criterion's
+//! "elements" are element × frequency pairs):
+//! - the Table 2 examples at their 491 points and at 10^6 points;
+//! - chains of 10 … 10^4 elements (cost linear in elements × frequencies);
+//! - a 1000-point design sweep on 1 and on 2 threads.
+//! `cargo bench -p tvl-solver --bench throughput`; figures in docs/performance.md.
+
+use std::path::Path;
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use tvl_parser::ir::{Grid, Model, Track};
+use tvl_parser::{check, Plugins, Registry};
+use tvl_solver::{solve_sweep, solve_track_floor, SolveOptions};
+
+fn load(text: &str) -> Model {
+    let c = check(text, &Registry::builtin(), Plugins::Unsupported);
+    assert!(!c.has_errors(), "{:?}", c.diagnostics);
+    c.model.expect("checks clean")
+}
+
+fn example(name: &str) -> Model {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples").join(name);
+    load(&std::fs::read_to_string(path).expect("example exists"))
+}
+
+/// Two-node elements of a track (a `layer` counts once per slice).
+fn elements(t: &Track) -> u64 {
+    t.nodes.len() as u64 - 1
+}
+
+/// A chain of `n` layers of 0.1 m between a loaded mass and the rock.
+fn chain(n: usize, points: usize) -> Model {
+    let mut s = format!("frequency 10Hz..500Hz points={points}\ntrack c {{\n  mass m mass=300kg\n  spread angle=26.6deg area=0.78m2\n");
+    for i in 0..n {
+        s.push_str(&format!("  layer l{i} thickness=0.1m rho=1900kg/m3 E={}MPa damp=15%\n", 100 + i % 50));
+    }
+    s.push_str("  rock floor rho=2700kg/m3 cp=5000m/s\n  load m 1kN\n}\n");
+    load(&s)
+}
+
+fn table2(c: &mut Criterion) {
+    let mut g = c.benchmark_group("table2");
+    for file in ["table2-rail.tvl", "table2-axle.tvl"] {
+        let model = example(file);
+        let track = model.tracks[3].clone(); // alternative 3, the longest chain
+        for points in [491usize, 1_000_000] {
+            let mut t = track.clone();
+            if points != t.grid.len() {
+                t.grid = Grid::Points { start: 10.0, stop: 500.0, n: points, log: false };
+            }
+            g.throughput(Throughput::Elements(elements(&t) * points as u64));
+            if points > 10_000 {
+                g.sample_size(10);
+            }
+            for threads in [1usize, 2] {
+                let id = BenchmarkId::new(format!("{file}/{threads}thr"), points);
+                g.bench_with_input(id, &t, |b, t| b.iter(|| solve_track_floor(t, SolveOptions::threads(threads)).unwrap()));
+            }
+        }
+    }
+    g.finish();
+}
+
+fn chains(c: &mut Criterion) {
+    let mut g = c.benchmark_group("chain_elements");
+    g.sample_size(10);
+    for n in [10usize, 100, 1000, 10_000] {
+        // Keep elements × frequencies near 10^6 so each point costs the same.
+        let points = (1_000_000 / n).max(20);
+        let model = chain(n, points);
+        let t = &model.tracks[0];
+        g.throughput(Throughput::Elements(elements(t) * points as u64));
+        g.bench_with_input(BenchmarkId::from_parameter(n), t, |b, t| {
+            b.iter(|| solve_track_floor(t, SolveOptions::threads(1)).unwrap())
+        });
+    }
+    g.finish();
+}
+
+fn sweep(c: &mut Criterion) {
+    let mut text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/table2-rail.tvl"))
+        .expect("example exists");
+    // 1000 points: the mat's bed modulus of alternative 3 from 5 to 100 MN/m3.
+    let at = text.rfind("  load sleeper 1kN").expect("alt3 has a load");
+    text.insert_str(at, "  sweep mat.s 5MN/m3..100MN/m3 steps=1000 log\n");
+    let model = load(&text);
+    let sw = &model.sweeps[0];
+    let mut g = c.benchmark_group("sweep_1000");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(elements(&sw.variants[0]) * sw.variants[0].grid.len() as u64 * 1000));
+    for threads in [1usize, 2] {
+        g.bench_function(BenchmarkId::new("threads", threads), |b| {
+            b.iter(|| solve_sweep(&model, sw, SolveOptions::threads(threads), &|_| {}).unwrap())
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, table2, chains, sweep);
+criterion_main!(benches);
