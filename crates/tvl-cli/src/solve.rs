@@ -68,10 +68,11 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
         }
         return 1;
     };
-    // The table and band CSV need no node displacements: solve the floor only.
-    let floor_only = args.format == Format::Table || (args.format == Format::Csv && args.bands);
-    let solved = if floor_only {
-        tvl_solver::solve_model_floor(model, tvl_solver::SolveOptions::default())
+    // The table and the band CSV need band values only: they stream, holding
+    // no spectrum, so memory does not grow with the grid.
+    let bands_only = args.format == Format::Table || (args.format == Format::Csv && args.bands);
+    let solved = if bands_only {
+        tvl_solver::solve_model_bands(model, tvl_solver::SolveOptions::default())
     } else {
         tvl_solver::solve_model(model)
     };
@@ -86,7 +87,7 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
     };
     let result = output::emit(args.output.as_deref(), |w| match args.format {
         Format::Table => {
-            write_table(w, &src, &solution)?;
+            write_table(w, &src, model, &solution)?;
             sweeps::write_table(w, model, &sweeps)
         }
         Format::Json => write_json(w, &solution, model, &sweeps),
@@ -161,19 +162,19 @@ fn fmt_hz(f: f64) -> String {
 // ---------------------------------------------------------------------------
 // Table
 
-fn write_table(w: &mut dyn Write, src: &Source, sol: &ModelSolution) -> io::Result<()> {
+fn write_table(w: &mut dyn Write, src: &Source, model: &Model, sol: &ModelSolution) -> io::Result<()> {
     writeln!(w, "{}", src.name)?;
-    for t in &sol.tracks {
-        let f = &t.frequency_hz;
+    for (t, track) in sol.tracks.iter().zip(&model.tracks) {
+        let g = &track.grid;
         writeln!(w)?;
         writeln!(
             w,
             "track {} — {} nodes, {} frequencies {}–{} Hz, footprint {:.3} m²",
             t.name,
             t.nodes.len(),
-            f.len(),
-            fmt_hz(f[0]),
-            fmt_hz(f[f.len() - 1]),
+            g.len(),
+            fmt_hz(g.frequency(0)),
+            fmt_hz(g.frequency(g.len() - 1)),
             t.footprint_area_m2
         )?;
         writeln!(w, "  {:>8}  {:>12}  {:>12}", "band Hz", "L_v dB", "L_F dB")?;

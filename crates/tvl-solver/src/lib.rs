@@ -19,6 +19,7 @@ pub mod error;
 pub mod plan;
 pub mod solution;
 pub mod spreading;
+pub mod streaming;
 pub mod study;
 pub mod sweep;
 pub mod tridiagonal;
@@ -35,5 +36,6 @@ pub use solution::{
     TrackSolution,
 };
 pub use spreading::Geometry;
+pub use streaming::solve_model_bands;
 pub use study::{solve_sweep, SweepComparison, SweepSolution};
 pub use sweep::{Block, SweepWork, LANES};

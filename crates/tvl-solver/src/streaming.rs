@@ -1,0 +1,214 @@
+//! Band values without spectra: every frequency of the grid is solved (so a
+//! singular frequency is still found), but each result is folded into the
+//! sums of |F|², |v|², |a|² of its third-octave band and dropped. Memory is
+//! independent of the grid size — a 10^6-point table needs no more than a
+//! 491-point one. This is what `tvl solve --format table` and `--bands` use.
+
+use std::collections::BTreeSet;
+use std::f64::consts::TAU;
+
+use tvl_parser::ir::{Bands, Model, Track};
+
+use crate::bands::{level_db, BandLayout, FORCE_REFERENCE, VELOCITY_REFERENCE};
+use crate::error::SolveError;
+use crate::plan::Plan;
+use crate::solution::{
+    ComparisonBands, ComparisonSolution, FloorSpectra, ModelSolution, NodeSolution, SolveOptions, TrackBands,
+    TrackSolution,
+};
+use crate::sweep::RESEED_POINTS;
+
+/// Frequencies handed to the solver at once (a whole number of reseed periods,
+/// so chunking does not change the fast path's phasor seeds).
+const CHUNK: usize = 16 * RESEED_POINTS;
+
+/// The grid index range of band `n`: lower ≤ f < upper.
+fn band_indices(track: &Track, n: i32) -> std::ops::Range<usize> {
+    let (lo, hi) = Bands::edges(n);
+    let len = track.grid.len();
+    let first = partition(len, |i| track.grid.frequency(i) < lo);
+    let end = partition(len, |i| track.grid.frequency(i) < hi);
+    first..end.max(first)
+}
+
+/// The first index in 0..len where `below` turns false (it is monotone).
+fn partition(len: usize, below: impl Fn(usize) -> bool) -> usize {
+    let (mut lo, mut hi) = (0, len);
+    while lo < hi {
+        let mid = lo + (hi - lo) / 2;
+        if below(mid) {
+            lo = mid + 1;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
+/// Sums of |F|², |v|², |a|² and the point count per band, in `numbers` order.
+type Sums = Vec<[f64; 4]>;
+
+fn band_sums(track: &Track, numbers: &[i32], threads: usize) -> Result<Sums, SolveError> {
+    let plan = Plan::new(track)?;
+    let len = track.grid.len();
+    let ranges: Vec<std::ops::Range<usize>> = numbers.iter().map(|&n| band_indices(track, n)).collect();
+    for (k, r) in ranges.iter().enumerate() {
+        if r.is_empty() {
+            let band = numbers[k];
+            return Err(SolveError::EmptyBand {
+                track: track.name.clone(),
+                band,
+                nominal_hz: Bands::nominal(band),
+                source: track.source,
+            });
+        }
+    }
+    let d_omega = if len > 1 { TAU * (track.grid.frequency(len - 1) - track.grid.frequency(0)) / (len - 1) as f64 } else { 0.0 };
+    // Contiguous parts of whole chunks, one per thread.
+    let chunks = len.div_ceil(CHUNK);
+    let per = chunks.div_ceil(threads.max(1)).max(1);
+    let part = |c0: usize, c1: usize| -> Result<Sums, SolveError> {
+        let mut sums = vec![[0.0; 4]; numbers.len()];
+        let mut work = plan.sweep_work();
+        let mut hz = Vec::with_capacity(CHUNK);
+        for c in c0..c1 {
+            let start = c * CHUNK;
+            let end = (start + CHUNK).min(len);
+            hz.clear();
+            hz.extend((start..end).map(|i| track.grid.frequency(i)));
+            // Bands are in ascending order and do not overlap: a cursor finds
+            // the band of each point (if any) in amortised constant time.
+            let mut k = 0;
+            plan.sweep_with_step::<false>(&hz, d_omega, &mut work, |b| {
+                for l in 0..b.len {
+                    let i = start + b.first + l;
+                    while k < ranges.len() && ranges[k].end <= i {
+                        k += 1;
+                    }
+                    if k < ranges.len() && ranges[k].contains(&i) {
+                        let f = b.floor(l);
+                        let s = &mut sums[k];
+                        s[0] += f.force.norm_sqr();
+                        s[1] += f.velocity.norm_sqr();
+                        s[2] += f.acceleration.norm_sqr();
+                        s[3] += 1.0;
+                    }
+                }
+            })?;
+        }
+        Ok(sums)
+    };
+    let parts: Vec<Result<Sums, SolveError>> = if threads <= 1 || chunks <= 1 {
+        vec![part(0, chunks)]
+    } else {
+        std::thread::scope(|s| {
+            let handles: Vec<_> = (0..chunks)
+                .step_by(per)
+                .map(|c0| {
+                    let part = &part;
+                    s.spawn(move || part(c0, (c0 + per).min(chunks)))
+                })
+                .collect();
+            handles.into_iter().map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))).collect()
+        })
+    };
+    // The error at the lowest frequency wins: parts are in grid order.
+    let mut total = vec![[0.0; 4]; numbers.len()];
+    for p in parts {
+        for (t, s) in total.iter_mut().zip(p?) {
+            for q in 0..4 {
+                t[q] += s[q];
+            }
+        }
+    }
+    Ok(total)
+}
+
+/// Every track's band values and every comparison's band IL, without keeping
+/// any spectrum: `frequency_hz`, the floor spectra, node displacements and the
+/// narrow-band IL are left empty.
+pub fn solve_model_bands(model: &Model, options: SolveOptions) -> Result<ModelSolution, SolveError> {
+    let threads = options.threads.get();
+    // Each track's own bands, plus those of the tracks compared against it.
+    let mut needed: Vec<BTreeSet<i32>> = model.tracks.iter().map(|t| t.bands.numbers().collect()).collect();
+    for c in &model.comparisons {
+        let own: Vec<i32> = model.tracks[c.track].bands.numbers().collect();
+        needed[c.reference].extend(own);
+    }
+    let mut tracks = Vec::with_capacity(model.tracks.len());
+    let mut rms: Vec<(Vec<i32>, Vec<[f64; 3]>)> = Vec::with_capacity(model.tracks.len());
+    for (t, numbers) in model.tracks.iter().zip(&needed) {
+        let numbers: Vec<i32> = numbers.iter().copied().collect();
+        let sums = band_sums(t, &numbers, threads)?;
+        let values: Vec<[f64; 3]> =
+            sums.iter().map(|s| [(s[0] / s[3]).sqrt(), (s[1] / s[3]).sqrt(), (s[2] / s[3]).sqrt()]).collect();
+        let own: Vec<i32> = t.bands.numbers().collect();
+        let pick = |q: usize| -> Vec<f64> {
+            own.iter().map(|n| values[numbers.binary_search(n).expect("own bands are needed")][q]).collect()
+        };
+        let (force, velocity, acceleration) = (pick(0), pick(1), pick(2));
+        let plan = Plan::new(t)?;
+        let geometry = plan.geometry();
+        let layout = BandLayout {
+            number: own.clone(),
+            nominal_hz: own.iter().map(|&n| Bands::nominal(n)).collect(),
+            points: own.iter().map(|&n| band_indices(t, n)).collect(),
+        };
+        tracks.push(TrackSolution {
+            name: t.name.clone(),
+            source: t.source,
+            frequency_hz: Vec::new(),
+            footprint_area_m2: plan.footprint(),
+            nodes: plan
+                .node_names()
+                .iter()
+                .enumerate()
+                .map(|(j, name)| NodeSolution {
+                    name: name.clone(),
+                    depth_m: geometry.node_depth[j],
+                    area_m2: geometry.node_area[j],
+                    displacement: Vec::new(),
+                })
+                .collect(),
+            floor: FloorSpectra { force: Vec::new(), velocity: Vec::new(), acceleration: Vec::new() },
+            bands: TrackBands {
+                floor_force_db: force.iter().map(|&x| level_db(x, FORCE_REFERENCE)).collect(),
+                floor_velocity_db: velocity.iter().map(|&x| level_db(x, VELOCITY_REFERENCE)).collect(),
+                floor_force_rms: force,
+                floor_velocity_rms: velocity,
+                floor_acceleration_rms: acceleration,
+                layout,
+            },
+        });
+        rms.push((numbers, values));
+    }
+    let mut comparisons = Vec::with_capacity(model.comparisons.len());
+    for c in &model.comparisons {
+        let (t, r) = (&model.tracks[c.track], &model.tracks[c.reference]);
+        if t.grid != r.grid {
+            return Err(SolveError::GridMismatch { track: t.name.clone(), reference: r.name.clone(), source: c.source });
+        }
+        let ts = &tracks[c.track];
+        let (rn, rv) = &rms[c.reference];
+        let reference = |n: &i32| rv[rn.binary_search(n).expect("compared bands are needed")];
+        let numbers = &ts.bands.layout.number;
+        let il = |a: f64, b: f64| 20.0 * (a / b).log10();
+        comparisons.push(ComparisonSolution {
+            track: c.track,
+            reference: c.reference,
+            source: c.source,
+            il_force_db: Vec::new(),
+            il_acceleration_db: Vec::new(),
+            bands: ComparisonBands {
+                il_force_db: numbers.iter().zip(&ts.bands.floor_force_rms).map(|(n, &x)| il(reference(n)[0], x)).collect(),
+                il_acceleration_db: numbers
+                    .iter()
+                    .zip(&ts.bands.floor_acceleration_rms)
+                    .map(|(n, &x)| il(reference(n)[2], x))
+                    .collect(),
+                layout: ts.bands.layout.clone(),
+            },
+        });
+    }
+    Ok(ModelSolution { tracks, comparisons })
+}
