@@ -1,0 +1,179 @@
+//! `tvl solve` end to end on every example: insta snapshots of the table and of
+//! the JSON (numbers rounded to 6 significant digits so they are stable across
+//! machines), the SPEC §3 JSON shape, CSV shape, exit codes and atomic output.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use serde_json::Value;
+
+fn tvl() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_tvl"))
+}
+
+fn examples() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "tvl"))
+        .collect();
+    v.sort();
+    v
+}
+
+/// Round every number to 6 significant digits.
+fn round(v: &mut Value) {
+    match v {
+        Value::Number(n) => {
+            if let Some(x) = n.as_f64() {
+                if x != 0.0 && x.is_finite() {
+                    let r: f64 = format!("{x:.5e}").parse().unwrap();
+                    *v = serde_json::json!(r);
+                }
+            }
+        }
+        Value::Array(a) => a.iter_mut().for_each(round),
+        Value::Object(o) => o.values_mut().for_each(round),
+        _ => {}
+    }
+}
+
+/// JSON with arrays of scalars (and of [re, im] pairs) on one line.
+fn compact(v: &Value, indent: usize, out: &mut String) {
+    let pad = "  ".repeat(indent);
+    let flat = |v: &Value| serde_json::to_string(v).unwrap();
+    match v {
+        Value::Object(o) => {
+            out.push_str("{\n");
+            for (i, (k, x)) in o.iter().enumerate() {
+                out.push_str(&format!("{pad}  {k:?}: "));
+                compact(x, indent + 1, out);
+                out.push_str(if i + 1 < o.len() { ",\n" } else { "\n" });
+            }
+            out.push_str(&format!("{pad}}}"));
+        }
+        Value::Array(a) if a.iter().any(|x| x.is_object()) => {
+            out.push_str("[\n");
+            for (i, x) in a.iter().enumerate() {
+                out.push_str(&format!("{pad}  "));
+                compact(x, indent + 1, out);
+                out.push_str(if i + 1 < a.len() { ",\n" } else { "\n" });
+            }
+            out.push_str(&format!("{pad}]"));
+        }
+        other => out.push_str(&flat(other)),
+    }
+}
+
+#[test]
+fn table_and_json_of_every_example() {
+    for path in examples() {
+        let name = path.file_stem().unwrap().to_string_lossy().to_string();
+        let out = tvl().arg("solve").arg(&path).current_dir(path.parent().unwrap().parent().unwrap()).output().unwrap();
+        assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        let table = String::from_utf8(out.stdout).unwrap();
+        insta::assert_snapshot!(format!("table-{name}"), table);
+
+        let out = tvl().args(["solve", "--format", "json"]).arg(&path).output().unwrap();
+        assert!(out.status.success());
+        let mut json: Value = serde_json::from_slice(&out.stdout).unwrap();
+        check_shape(&json, &name);
+        round(&mut json);
+        let mut text = String::new();
+        compact(&json, 0, &mut text);
+        insta::assert_snapshot!(format!("json-{name}"), text);
+    }
+}
+
+/// The keys and lengths of SPEC §3.
+fn check_shape(j: &Value, name: &str) {
+    assert_eq!(j["schema_version"], 1, "{name}");
+    for t in j["tracks"].as_array().unwrap() {
+        let n = t["frequency_hz"].as_array().unwrap().len();
+        assert!(t["footprint_area_m2"].as_f64().unwrap() > 0.0);
+        for node in t["nodes"].as_array().unwrap() {
+            assert!(node["name"].is_string());
+            assert!(node["depth_m"].is_null() || node["depth_m"].is_f64());
+            assert!(node["area_m2"].is_null() || node["area_m2"].is_f64());
+            let d = node["displacement_m"].as_array().unwrap();
+            assert_eq!(d.len(), n);
+            assert!(d.iter().all(|c| c.as_array().unwrap().len() == 2));
+        }
+        for k in ["force_n", "velocity_m_s", "acceleration_m_s2"] {
+            assert_eq!(t["floor"][k].as_array().unwrap().len(), n, "{name}: floor.{k}");
+        }
+        let nb = t["bands"]["nominal_hz"].as_array().unwrap().len();
+        assert_eq!(t["bands"]["floor_velocity_db"].as_array().unwrap().len(), nb);
+        assert_eq!(t["bands"]["floor_force_db"].as_array().unwrap().len(), nb);
+    }
+    for c in j["comparisons"].as_array().unwrap() {
+        assert!(c["track"].is_string() && c["reference"].is_string());
+        for k in ["il_force_db", "il_acceleration_db"] {
+            assert!(c[k].is_array() && c["bands"][k].is_array());
+        }
+    }
+}
+
+#[test]
+fn csv_has_one_row_per_frequency_and_the_columns_of_spec() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/getting-started.tvl");
+    for q in ["disp", "vel", "acc"] {
+        let out = tvl().args(["solve", "--format", "csv", "--quantity", q]).arg(&path).output().unwrap();
+        assert!(out.status.success());
+        let text = String::from_utf8(out.stdout).unwrap();
+        let header = text.lines().nth(1).unwrap();
+        assert_eq!(
+            header,
+            "frequency_hz,sleeper_re,sleeper_im,floor_re,floor_im,\
+             floor_force_re,floor_force_im,floor_velocity_re,floor_velocity_im"
+        );
+        let rows = text.lines().skip(2).take_while(|l| !l.is_empty()).count();
+        assert_eq!(rows, 491);
+        assert!(text.contains("frequency_hz,il_force_db,il_acceleration_db"));
+    }
+}
+
+#[test]
+fn output_is_written_whole_and_errors_leave_nothing() {
+    let dir = std::env::temp_dir().join(format!("tvl-solve-out-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let good = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/getting-started.tvl");
+    let target = dir.join("out.json");
+    let st = tvl().args(["solve", "--format", "json", "--output"]).arg(&target).arg(&good).status().unwrap();
+    assert!(st.success());
+    let first = std::fs::read(&target).unwrap();
+    serde_json::from_slice::<Value>(&first).unwrap();
+    // A file with an error: exit 1, the old output untouched, no temporary left.
+    let bad = dir.join("bad.tvl");
+    std::fs::write(&bad, "track t {\n  mass m mass=1kg\n  rock r rho=1 cp=1\n}\n").unwrap();
+    let st = tvl().args(["solve", "--format", "json", "--output"]).arg(&target).arg(&bad).status().unwrap();
+    assert_eq!(st.code(), Some(1));
+    assert_eq!(std::fs::read(&target).unwrap(), first);
+    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(left.len(), 2, "{left:?}");
+    // A missing folder: exit 2, nothing created.
+    let st = tvl().args(["solve", "--output"]).arg(dir.join("no/such/dir/out.txt")).arg(&good).status().unwrap();
+    assert_eq!(st.code(), Some(2));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_singular_system_is_a_diagnostic_naming_the_frequency() {
+    let dir = std::env::temp_dir().join(format!("tvl-singular-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("singular.tvl");
+    std::fs::write(
+        &f,
+        "track t {\n  mass_spring m mass=1kg f0=20Hz\n  spread angle=0deg area=1m2\n  rock r rho=2700kg/m3 cp=5000m/s\n  load m 1N\n}\n",
+    )
+    .unwrap();
+    for format in ["table", "json"] {
+        let out = tvl().args(["solve", "--format", format]).arg(&f).output().unwrap();
+        assert_eq!(out.status.code(), Some(1));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("tvl::singular") && err.contains("20 Hz"), "{err}");
+        assert!(out.stdout.is_empty());
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
