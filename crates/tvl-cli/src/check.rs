@@ -39,7 +39,7 @@ pub fn run(args: &CheckArgs, env: &crate::Env) -> u8 {
         let diags = &src.checked.diagnostics;
         any_error |= src.checked.has_errors();
         match args.format {
-            Format::Json => json.extend(diags.iter().map(|d| render::json(d, &src.name, &src.text))),
+            Format::Json => json.extend(render::json_all(diags, &src.name, &src.text)),
             Format::Human => {
                 files::report(&src, diags);
                 let errors = diags.iter().filter(|d| d.is_error()).count();

@@ -37,10 +37,28 @@ pub fn stderr_style() -> Style {
     Style { color, unicode: true, width }
 }
 
+/// At most this many diagnostics of one file are drawn on the terminal; the
+/// rest are counted (`--format json` lists them all).
+pub const MAX_SHOWN: usize = 50;
+
 /// Print a file's diagnostics to standard error.
 pub fn report(src: &Source, diags: &[Diagnostic]) {
+    report_text(&src.name, &src.text, diags);
+}
+
+/// Print diagnostics of `text` (named `name`) to standard error.
+pub fn report_text(name: &str, text: &str, diags: &[Diagnostic]) {
     let style = stderr_style();
-    for d in diags {
-        eprint!("{}", render::human(d, &src.name, &src.text, style));
+    for d in diags.iter().take(MAX_SHOWN) {
+        eprint!("{}", render::human(d, name, text, style));
+    }
+    if diags.len() > MAX_SHOWN {
+        let more = diags.len() - MAX_SHOWN;
+        let errors = diags[MAX_SHOWN..].iter().filter(|d| d.is_error()).count();
+        eprintln!(
+            "… and {more} more diagnostic{} ({errors} error{}) not shown; `tvl check --format json` lists them all",
+            if more == 1 { "" } else { "s" },
+            if errors == 1 { "" } else { "s" }
+        );
     }
 }

@@ -4,7 +4,6 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use tvl_parser::render;
 
 use crate::{files, output};
 
@@ -74,10 +73,7 @@ fn formatted(name: &str, bytes: &[u8], env: &crate::Env) -> Option<(String, Stri
             (text, checked.diagnostics)
         }
     };
-    let style = files::stderr_style();
-    for d in &diags {
-        eprint!("{}", render::human(d, name, &text, style));
-    }
+    files::report_text(name, &text, &diags);
     let n = diags.iter().filter(|d| d.is_error()).count();
     eprintln!("{name}: not formatted, {n} syntax error{}", if n == 1 { "" } else { "s" });
     None

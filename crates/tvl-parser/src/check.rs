@@ -263,7 +263,7 @@ fn lower(tree: &SyntaxTree, registry: &Registry, cx: &mut Cx) -> Option<ir::Mode
         for t in compared {
             let ti = resolve(t, cx);
             if let (Some(ti), Some(r)) = (ti, r) {
-                if ok && tracks[ti].grid != tracks[r].grid {
+                if ok && !tracks[ti].grid.same_points(&tracks[r].grid) {
                     cx.push(
                         Diagnostic::new(
                             Code::Frequency,

@@ -249,6 +249,49 @@ pub fn line_column(source: &str, offset: usize) -> (usize, usize) {
     (line, column)
 }
 
+/// Line starts of a text, for many [`line_column`] look-ups: a binary search
+/// for the line, and for an ASCII line the column without counting, so that
+/// thousands of diagnostics on one megabyte-long line stay linear.
+#[derive(Debug, Clone)]
+pub struct LineIndex<'a> {
+    source: &'a str,
+    /// (start byte, whether the line is ASCII).
+    lines: Vec<(usize, bool)>,
+}
+
+impl<'a> LineIndex<'a> {
+    pub fn new(source: &'a str) -> Self {
+        let bytes = source.as_bytes();
+        let mut lines = Vec::new();
+        let mut start = 0;
+        let mut ascii = true;
+        for (i, &b) in bytes.iter().enumerate() {
+            let lone_cr = b == b'\r' && bytes.get(i + 1) != Some(&b'\n');
+            if b == b'\n' || lone_cr {
+                lines.push((start, ascii));
+                start = i + 1;
+                ascii = true;
+            } else if !b.is_ascii() {
+                ascii = false;
+            }
+        }
+        lines.push((start, ascii));
+        LineIndex { source, lines }
+    }
+
+    /// The same as [`line_column`].
+    pub fn line_column(&self, offset: usize) -> (usize, usize) {
+        let mut offset = offset.min(self.source.len());
+        while !self.source.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        let line = self.lines.partition_point(|&(s, _)| s <= offset).max(1) - 1;
+        let (start, ascii) = self.lines[line];
+        let column = if ascii { offset - start } else { self.source[start..offset].chars().count() } + 1;
+        (line + 1, column)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -260,6 +303,15 @@ mod tests {
         assert_eq!(closest("dmap", params), Some("damp"));
         assert_eq!(closest("e", params), Some("E"));
         assert_eq!(closest("zzzzzz", params), None);
+    }
+
+    #[test]
+    fn line_index_agrees_with_line_column() {
+        let s = "a\r\nbé\rcc\n\nd µ x\n";
+        let idx = LineIndex::new(s);
+        for o in 0..=s.len() {
+            assert_eq!(idx.line_column(o), line_column(s, o), "offset {o}");
+        }
     }
 
     #[test]

@@ -282,6 +282,17 @@ impl Grid {
     pub fn frequencies(&self) -> Vec<f64> {
         (0..self.len()).map(|i| self.frequency(i)).collect()
     }
+
+    /// Whether two grids hold the same frequencies (to a relative 1e-9), however
+    /// they are written (`step=4Hz` and `points=73` may be one grid).
+    pub fn same_points(&self, other: &Grid) -> bool {
+        self == other
+            || (self.len() == other.len()
+                && (0..self.len()).all(|i| {
+                    let (a, b) = (self.frequency(i), other.frequency(i));
+                    (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
+                }))
+    }
 }
 
 /// A range of third-octave bands, by band number n (exact centre 10^(n/10) Hz).

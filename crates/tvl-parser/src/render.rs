@@ -157,7 +157,16 @@ pub struct JsonDiagnostic {
 }
 
 pub fn json(diag: &Diagnostic, file: &str, source: &str) -> JsonDiagnostic {
-    let (line, column) = line_column(source, diag.span.start);
+    json_at(diag, file, line_column(source, diag.span.start))
+}
+
+/// [`json`] for every diagnostic of one file, with one line index.
+pub fn json_all(diags: &[Diagnostic], file: &str, source: &str) -> Vec<JsonDiagnostic> {
+    let index = crate::diagnostic::LineIndex::new(source);
+    diags.iter().map(|d| json_at(d, file, index.line_column(d.span.start))).collect()
+}
+
+fn json_at(diag: &Diagnostic, file: &str, (line, column): (usize, usize)) -> JsonDiagnostic {
     JsonDiagnostic {
         code: diag.code.as_str().to_string(),
         severity: diag.severity,

@@ -63,7 +63,8 @@ fn band_sums(track: &Track, numbers: &[i32], threads: usize) -> Result<Sums, Sol
             });
         }
     }
-    let d_omega = if len > 1 { TAU * (track.grid.frequency(len - 1) - track.grid.frequency(0)) / (len - 1) as f64 } else { 0.0 };
+    let d_omega =
+        if len > 1 { TAU * (track.grid.frequency(len - 1) - track.grid.frequency(0)) / (len - 1) as f64 } else { 0.0 };
     // Contiguous parts of whole chunks, one per thread.
     let chunks = len.div_ceil(CHUNK);
     let per = chunks.div_ceil(threads.max(1)).max(1);
@@ -185,8 +186,12 @@ pub fn solve_model_bands(model: &Model, options: SolveOptions) -> Result<ModelSo
     let mut comparisons = Vec::with_capacity(model.comparisons.len());
     for c in &model.comparisons {
         let (t, r) = (&model.tracks[c.track], &model.tracks[c.reference]);
-        if t.grid != r.grid {
-            return Err(SolveError::GridMismatch { track: t.name.clone(), reference: r.name.clone(), source: c.source });
+        if !t.grid.same_points(&r.grid) {
+            return Err(SolveError::GridMismatch {
+                track: t.name.clone(),
+                reference: r.name.clone(),
+                source: c.source,
+            });
         }
         let ts = &tracks[c.track];
         let (rn, rv) = &rms[c.reference];
@@ -200,7 +205,11 @@ pub fn solve_model_bands(model: &Model, options: SolveOptions) -> Result<ModelSo
             il_force_db: Vec::new(),
             il_acceleration_db: Vec::new(),
             bands: ComparisonBands {
-                il_force_db: numbers.iter().zip(&ts.bands.floor_force_rms).map(|(n, &x)| il(reference(n)[0], x)).collect(),
+                il_force_db: numbers
+                    .iter()
+                    .zip(&ts.bands.floor_force_rms)
+                    .map(|(n, &x)| il(reference(n)[0], x))
+                    .collect(),
                 il_acceleration_db: numbers
                     .iter()
                     .zip(&ts.bands.floor_acceleration_rms)

@@ -1,0 +1,189 @@
+//! Hostile inputs through every command: huge files, deep nesting, a 1 MB
+//! line, an absurd grid, random garbage — a clear diagnostic or a clean
+//! result, never a panic, a hang or a stack overflow. And `--output` killed
+//! half-way leaves the old file or nothing, never a truncated one.
+//!
+//! The time limits here only catch hangs (the debug binary is slow); the
+//! release figures are measured in docs/performance.md.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::Duration;
+
+fn tvl() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_tvl"))
+}
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("tvl-hostile-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+/// Run with a time limit; a panic message or a signal is a failure.
+fn run(args: &[&str], file: &Path, limit: Duration) -> Output {
+    let child = tvl().args(args).arg(file).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().expect("tvl starts");
+    let pid = child.id();
+    // Drain the pipes on another thread (a full pipe would block the child).
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(child.wait_with_output());
+    });
+    let out = match rx.recv_timeout(limit) {
+        Ok(out) => out.unwrap(),
+        Err(_) => {
+            let _ = Command::new("kill").arg("-9").arg(pid.to_string()).status();
+            panic!("`tvl {}` on {} did not finish within {limit:?}", args.join(" "), file.display());
+        }
+    };
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked") && !err.contains("overflow"), "`tvl {}`: {err}", args.join(" "));
+    assert!(out.status.code().is_some(), "`tvl {}` died by a signal", args.join(" "));
+    out
+}
+
+const HEAD: &str = "track big {\n  mass sleeper mass=300kg\n  spread angle=26.6deg length=2.6m width=0.3m\n";
+const TAIL: &str = "  rock floor rho=2700kg/m3 cp=5000m/s\n  load sleeper 1kN\n}\n";
+
+#[test]
+fn ten_megabytes_of_components() {
+    let mut s = String::from(HEAD);
+    let mut i = 0;
+    while s.len() < 10_000_000 || i < 100_000 {
+        s.push_str(&format!(
+            "  layer l{i:06} thickness=0.001m rho=1800kg/m3 E=150MPa damp=15%   # a thin slice of ballast, no. {i}\n"
+        ));
+        i += 1;
+    }
+    s.push_str(TAIL);
+    assert!(i >= 100_000, "{i} components");
+    let f = temp("big.tvl");
+    std::fs::write(&f, &s).unwrap();
+    let out = run(&["check"], &f, Duration::from_secs(60));
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = run(&["fmt", "--check"], &f, Duration::from_secs(60));
+    assert!(matches!(out.status.code(), Some(0 | 1)));
+}
+
+#[test]
+fn five_thousand_nested_braces() {
+    let mut s = String::new();
+    for i in 0..5000 {
+        s.push_str(&format!("track t{i} {{\n"));
+    }
+    s.push_str(&"}\n".repeat(5000));
+    s.push_str(&"{\n".repeat(5000));
+    let f = temp("nested.tvl");
+    std::fs::write(&f, &s).unwrap();
+    for args in [&["check"][..], &["check", "--format", "json"], &["solve"], &["fmt", "--check"]] {
+        let out = run(args, &f, Duration::from_secs(60));
+        assert_eq!(out.status.code(), Some(1));
+    }
+}
+
+#[test]
+fn a_one_megabyte_line() {
+    let f = temp("long.tvl");
+    let mut s = String::from(HEAD);
+    s.push_str("  layer ballast thickness=0.6m rho=1800kg/m3 E=150MPa damp=15%");
+    s.push_str(" note=");
+    s.push_str(&"a".repeat(1_000_000));
+    s.push('\n');
+    s.push_str(TAIL);
+    std::fs::write(&f, &s).unwrap();
+    let out = run(&["check", "--format", "json"], &f, Duration::from_secs(60));
+    assert_eq!(out.status.code(), Some(1));
+    let f2 = temp("long-comment.tvl");
+    std::fs::write(
+        &f2,
+        format!("#{}\n{HEAD}  layer b thickness=0.6m rho=1800kg/m3 E=150MPa\n{TAIL}", "é".repeat(500_000)),
+    )
+    .unwrap();
+    let out = run(&["solve"], &f2, Duration::from_secs(60));
+    assert_eq!(out.status.code(), Some(0));
+}
+
+#[test]
+fn a_ten_million_point_grid_is_refused() {
+    let f = temp("grid.tvl");
+    std::fs::write(
+        &f,
+        format!("frequency 10Hz..500Hz points=10000000\n{HEAD}  layer b thickness=0.6m rho=1800kg/m3 E=150MPa\n{TAIL}"),
+    )
+    .unwrap();
+    for args in [&["check"][..], &["solve"], &["plot", "--output", "/dev/null"]] {
+        let out = run(args, &f, Duration::from_secs(20));
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("tvl::frequency"));
+    }
+    let f = temp("grid-step.tvl");
+    std::fs::write(
+        &f,
+        format!("frequency 1Hz..1000000Hz step=0.001Hz\n{HEAD}  layer b thickness=0.6m rho=1800kg/m3 E=150MPa\n{TAIL}"),
+    )
+    .unwrap();
+    let out = run(&["solve"], &f, Duration::from_secs(20));
+    assert_eq!(out.status.code(), Some(1));
+}
+
+#[test]
+fn garbage_through_every_command() {
+    let mut seed = 0x2545F4914F6CDD1Du64;
+    let mut next = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed
+    };
+    let pieces = [
+        "track", "{", "}", "layer", "rock", "mass", "=", "1e999", "kg/m3", "\\\n", "#", "\"", "µ", "..", "load",
+        "compare", "against", "sweep", "spread", "x.y", "\n", " ", "0", "-", "%", "°", "\u{0}", "\u{feff}",
+    ];
+    for case in 0..40 {
+        let mut s = String::new();
+        for _ in 0..(next() % 200) {
+            s.push_str(pieces[(next() % pieces.len() as u64) as usize]);
+        }
+        let f = temp(&format!("garbage{case}.tvl"));
+        std::fs::write(&f, &s).unwrap();
+        for args in
+            [&["check", "--format", "json"][..], &["solve"], &["fmt", "--check"], &["plot", "--output", "/dev/null"]]
+        {
+            let out = run(args, &f, Duration::from_secs(20));
+            assert!(matches!(out.status.code(), Some(0..=2)), "{args:?} on {s:?}");
+        }
+    }
+}
+
+#[test]
+fn output_killed_half_way_leaves_the_old_file_or_nothing() {
+    let f = temp("kill.tvl");
+    std::fs::write(
+        &f,
+        format!("frequency 10Hz..500Hz points=400000\n{HEAD}  layer b thickness=0.6m rho=1800kg/m3 E=150MPa sublayers=8\n{TAIL}"),
+    )
+    .unwrap();
+    let target = temp("kill-out.json");
+    let old = b"{\"old\": true}\n";
+    for delay_ms in [5u64, 50, 150, 300, 600] {
+        std::fs::File::create(&target).unwrap().write_all(old).unwrap();
+        let mut child = tvl()
+            .args(["solve", "--format", "json", "--output"])
+            .arg(&target)
+            .arg(&f)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(delay_ms));
+        let _ = child.kill();
+        let status = child.wait().unwrap();
+        let now = std::fs::read(&target).expect("the old file is still there, or the new one");
+        if now != old {
+            // The run finished before the kill: then the file is whole JSON.
+            assert!(status.success(), "killed after {delay_ms} ms but the target changed");
+            serde_json::from_slice::<serde_json::Value>(&now).expect("a complete JSON file");
+        }
+    }
+}
