@@ -30,7 +30,9 @@ fn elements(t: &Track) -> u64 {
 
 /// A chain of `n` layers of 0.1 m between a loaded mass and the rock.
 fn chain(n: usize, points: usize) -> Model {
-    let mut s = format!("frequency 10Hz..500Hz points={points}\ntrack c {{\n  mass m mass=300kg\n  spread angle=26.6deg area=0.78m2\n");
+    let mut s = format!(
+        "frequency 10Hz..500Hz points={points}\ntrack c {{\n  mass m mass=300kg\n  spread angle=26.6deg area=0.78m2\n"
+    );
     for i in 0..n {
         s.push_str(&format!("  layer l{i} thickness=0.1m rho=1900kg/m3 E={}MPa damp=15%\n", 100 + i % 50));
     }
@@ -54,7 +56,9 @@ fn table2(c: &mut Criterion) {
             }
             for threads in [1usize, 2] {
                 let id = BenchmarkId::new(format!("{file}/{threads}thr"), points);
-                g.bench_with_input(id, &t, |b, t| b.iter(|| solve_track_floor(t, SolveOptions::threads(threads)).unwrap()));
+                g.bench_with_input(id, &t, |b, t| {
+                    b.iter(|| solve_track_floor(t, SolveOptions::threads(threads)).unwrap())
+                });
             }
         }
     }
@@ -78,8 +82,9 @@ fn chains(c: &mut Criterion) {
 }
 
 fn sweep(c: &mut Criterion) {
-    let mut text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/table2-rail.tvl"))
-        .expect("example exists");
+    let mut text =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/table2-rail.tvl"))
+            .expect("example exists");
     // 1000 points: the mat's bed modulus of alternative 3 from 5 to 100 MN/m3.
     let at = text.rfind("  load sleeper 1kN").expect("alt3 has a load");
     text.insert_str(at, "  sweep mat.s 5MN/m3..100MN/m3 steps=1000 log\n");
