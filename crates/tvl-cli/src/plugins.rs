@@ -4,7 +4,7 @@
 //! are loaded; `--no-plugins` loads none.
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use tvl_parser::ir::{ExternalStiffness, RawStiffness};
 use tvl_parser::registry::{Bound, KindSchema, NeedsSpread, Origin, ParamSchema, ParamType, BUILTIN_KINDS};
@@ -58,7 +58,11 @@ fn schema(kind: &KindInfo) -> KindSchema {
         .collect();
     KindSchema {
         name: kind.name.clone(),
-        doc: if kind.doc.is_empty() { format!("a component kind of plugin `{}`", kind.plugin) } else { kind.doc.clone() },
+        doc: if kind.doc.is_empty() {
+            format!("a component kind of plugin `{}`", kind.plugin)
+        } else {
+            kind.doc.clone()
+        },
         reference: Some(format!("plugin `{}`", kind.plugin)),
         params,
         alternatives: Vec::new(),
@@ -68,20 +72,48 @@ fn schema(kind: &KindInfo) -> KindSchema {
     }
 }
 
-/// Load one library and add its kinds to `registry`.
+/// The libraries loaded so far in this process, by canonical path. A library
+/// is never unloaded, so a second `dlopen` of the same path would return the
+/// same code: reuse what was read (an editor checks a file at every change).
+static LOADED: Mutex<Vec<(PathBuf, LoadedPlugin)>> = Mutex::new(Vec::new());
+
+/// Load one library and add its kinds to `registry`. A library whose kinds
+/// `registry` already has from it (named by `--plugin` and by a `plugin`
+/// statement, or by two statements) is not added again.
 pub fn load_into(path: &Path, registry: &mut Registry, verbose: bool) -> Result<Vec<String>, String> {
-    let mut reserved: Vec<&str> = BUILTIN_KINDS.to_vec();
-    reserved.extend(tvl_parser::syntax::KEYWORDS);
-    let existing: Vec<String> = registry.kinds().filter(|k| !k.is_builtin()).map(|k| k.name.clone()).collect();
-    reserved.extend(existing.iter().map(String::as_str));
-    let plugin: LoadedPlugin = host::load(path, &reserved).map_err(|e| e.to_string())?;
+    let shown = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+    let cached =
+        LOADED.lock().unwrap_or_else(|e| e.into_inner()).iter().find(|(p, _)| *p == shown).map(|(_, l)| l.clone());
+    let plugin = match cached {
+        Some(plugin) => {
+            let from_it = |k: &KindInfo| matches!(registry.get(&k.name).map(|s| &s.origin), Some(Origin::Plugin { plugin: p, .. }) if *p == plugin.name);
+            if plugin.kinds.iter().all(from_it) {
+                if verbose {
+                    eprintln!("tvl: plugin `{}` from {} is already loaded", plugin.name, shown.display());
+                }
+                return Ok(plugin.kinds.iter().map(|k| k.name.clone()).collect());
+            }
+            if let Some(k) = plugin.kinds.iter().find(|k| registry.get(&k.name).is_some()) {
+                return Err(host::PluginError::ReservedKind { kind: k.name.clone() }.to_string());
+            }
+            plugin
+        }
+        None => {
+            let mut reserved: Vec<&str> = BUILTIN_KINDS.to_vec();
+            reserved.extend(tvl_parser::syntax::KEYWORDS);
+            let existing: Vec<String> = registry.kinds().filter(|k| !k.is_builtin()).map(|k| k.name.clone()).collect();
+            reserved.extend(existing.iter().map(String::as_str));
+            let plugin = host::load(path, &reserved).map_err(|e| e.to_string())?;
+            LOADED.lock().unwrap_or_else(|e| e.into_inner()).push((shown.clone(), plugin.clone()));
+            plugin
+        }
+    };
     let mut names = Vec::new();
     for kind in &plugin.kinds {
         registry.add(schema(kind))?;
         names.push(kind.name.clone());
     }
     if verbose {
-        let shown = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
         eprintln!(
             "tvl: loaded plugin `{}` {} from {} (kinds: {})",
             plugin.name,

@@ -125,6 +125,7 @@ impl KindInfo {
     ///
     /// A non-zero status, a non-finite entry and an asymmetric result are
     /// distinct errors.
+    #[inline]
     pub fn stiffness(
         &self,
         values: &[f64],
@@ -137,29 +138,37 @@ impl KindInfo {
         }
         // NaN: a plugin that reports success without writing is caught as NonFinite.
         let mut out = [f64::NAN; 8];
-        let mut message = [0 as c_char; MESSAGE_CAPACITY];
-        // SAFETY: the function pointer came from a descriptor that passed
-        // `read_descriptor`, in a library that is never unloaded, so it is still
-        // mapped; the ABI gives it this exact signature. `values` is valid for
-        // `values.len()` reads, `out` for 8 writes and `message` for
-        // `message.len()` writes, all for the duration of the call, and the
-        // plugin may not keep them. `user_data` is passed back unchanged.
-        let status = unsafe {
-            (self.stiffness)(
-                self.user_data as *const c_void,
-                values.as_ptr(),
-                values.len(),
-                omega,
-                area,
-                depth,
-                out.as_mut_ptr(),
-                message.as_mut_ptr(),
-                message.len(),
-            )
-        };
-        if status != abi::STATUS_OK {
-            return Err(StiffnessError::Status { code: status, message: message_text(&message) });
-        }
+        // The message buffer is this thread's, zeroed once and reused: zeroing
+        // 1 KiB per call would cost as much as the call. Every byte of it is
+        // initialised, and an empty string unless the plugin writes one.
+        let status = MESSAGE.with_borrow_mut(|message| {
+            message[0] = 0;
+            // SAFETY: the function pointer came from a descriptor that passed
+            // `read_descriptor`, in a library that is never unloaded, so it is
+            // still mapped; the ABI gives it this exact signature. `values` is
+            // valid for `values.len()` reads, `out` for 8 writes and `message`
+            // for `message.len()` writes, all for the duration of the call, and
+            // the plugin may not keep them. `user_data` is passed back unchanged.
+            let status = unsafe {
+                (self.stiffness)(
+                    self.user_data as *const c_void,
+                    values.as_ptr(),
+                    values.len(),
+                    omega,
+                    area,
+                    depth,
+                    out.as_mut_ptr(),
+                    message.as_mut_ptr(),
+                    message.len(),
+                )
+            };
+            if status == abi::STATUS_OK {
+                Ok(())
+            } else {
+                Err(StiffnessError::Status { code: status, message: message_text(&message[..]) })
+            }
+        });
+        status?;
         let k = [(out[0], out[1]), (out[2], out[3]), (out[4], out[5]), (out[6], out[7])];
         const ENTRIES: [&str; 4] = ["K11", "K12", "K21", "K22"];
         for (entry, &(re, im)) in ENTRIES.iter().zip(&k) {
@@ -167,17 +176,23 @@ impl KindInfo {
                 return Err(StiffnessError::NonFinite { entry, value: (re, im) });
             }
         }
-        let abs = |(re, im): (f64, f64)| re.hypot(im);
-        let scale = k.iter().copied().map(abs).fold(0.0, f64::max);
-        let diff = abs((k[1].0 - k[2].0, k[1].1 - k[2].1));
-        if diff > 0.0 {
-            let rel = diff / scale;
+        // Exactly symmetric, the usual case, costs one comparison.
+        if k[1] != k[2] {
+            let abs = |(re, im): (f64, f64)| re.hypot(im);
+            let scale = k.iter().copied().map(abs).fold(0.0, f64::max);
+            let rel = abs((k[1].0 - k[2].0, k[1].1 - k[2].1)) / scale;
             if rel > SYMMETRY_TOLERANCE {
                 return Err(StiffnessError::Asymmetric { rel });
             }
         }
         Ok(k)
     }
+}
+
+thread_local! {
+    /// The message buffer [`KindInfo::stiffness`] lends to plugins.
+    static MESSAGE: std::cell::RefCell<[c_char; MESSAGE_CAPACITY]> =
+        const { std::cell::RefCell::new([0; MESSAGE_CAPACITY]) };
 }
 
 /// The text a plugin left in the message buffer: up to the first NUL (or the
@@ -623,7 +638,7 @@ unsafe fn read_array<T: Sized32>(ptr: *const T, count: usize, field: &str, max: 
     // SAFETY: non-null, aligned, count > 0: the first element's leading u32.
     let stride = unsafe { ptr.cast::<u32>().read() };
     check_size::<T>(stride, &format!("{field}[0].struct_size"))?;
-    if stride as usize % align_of::<T>() != 0 {
+    if !(stride as usize).is_multiple_of(align_of::<T>()) {
         return Err(PluginError::BadStructSize {
             field: format!("{field}[0].struct_size"),
             found: stride,

@@ -197,6 +197,7 @@ impl DynamicStiffness {
         DynamicStiffness::symmetric(k, -k, k)
     }
     /// K11, K12, K21, K22 as (re, im) pairs, the host's form.
+    #[inline]
     pub fn to_pairs(self) -> [(f64, f64); 4] {
         [self.k11, self.k12, self.k21, self.k22].map(|z| (z.re, z.im))
     }
@@ -566,13 +567,12 @@ pub mod __private {
         }));
         let (status, text) = match result {
             Ok(Ok(k)) => {
-                let pairs = k.to_pairs();
-                for (i, (re, im)) in pairs.into_iter().enumerate() {
+                for (i, z) in [k.k11, k.k12, k.k21, k.k22].into_iter().enumerate() {
                     // SAFETY: `out` is non-null (checked above, inside the closure
                     // that returned Ok) and valid for 8 doubles by the ABI; i < 4.
                     unsafe {
-                        out.add(2 * i).write(re);
-                        out.add(2 * i + 1).write(im);
+                        out.add(2 * i).write(z.re);
+                        out.add(2 * i + 1).write(z.im);
                     }
                 }
                 return STATUS_OK;

@@ -706,6 +706,14 @@ fn message_filling_the_whole_buffer_without_nul() {
     };
     assert_eq!(message.len(), tvl_plugin::abi::MESSAGE_CAPACITY);
     assert!(message.bytes().all(|b| b == b'x'));
+    // the host reuses one buffer per thread: a later failure without a
+    // message does not inherit this one
+    let bare = one_kind(
+        "message_after_overflow",
+        &format!("{SIGNATURE} {{ (void)ud; (void)v; (void)n; (void)omega; (void)area; (void)depth; (void)out; (void)msg; (void)len; return TVL_STATUS_INTERNAL_ERROR; }}"),
+    );
+    let e = bare.stiffness(&[1.0, 0.0], 1.0, 1.0, 0.0).unwrap_err();
+    assert_eq!(e, StiffnessError::Status { code: 3, message: String::new() });
 }
 
 #[test]

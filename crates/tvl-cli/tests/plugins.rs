@@ -1,0 +1,804 @@
+//! Plugins end to end, through the `tvl` binary: plugins compiled here (C,
+//! with `cc`, against `tvl_plugin.h`) and the workspace's Rust plugin crates
+//! (built by a nested cargo into a target directory of their own) are loaded
+//! by `plugin` statements, `--plugin` and `TVL_PLUGIN_PATH`, give the numbers
+//! of the built-in kinds they mirror, and every malformed one gives its own
+//! `tvl::plugin` diagnostic and exit status 1 — never a crash.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::OnceLock;
+
+use serde_json::Value;
+
+// ------------------------------------------------------------------ helpers
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// A fresh folder for one test.
+fn scratch(test: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli-plugins").join(test);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn lib_name(stem: &str) -> String {
+    format!("{}{stem}{}", std::env::consts::DLL_PREFIX, std::env::consts::DLL_SUFFIX)
+}
+
+/// Run `tvl` with `args` in `cwd`, without colour and without a
+/// `TVL_PLUGIN_PATH` from outside (unless `env` sets one).
+fn tvl_in(cwd: &Path, args: &[&str], env: &[(&str, &str)]) -> Output {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_tvl"));
+    cmd.args(args)
+        .current_dir(cwd)
+        .env("NO_COLOR", "1")
+        .env("COLUMNS", "200")
+        .env_remove("TVL_PLUGIN_PATH")
+        .env_remove("RUST_BACKTRACE");
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    cmd.output().unwrap()
+}
+
+fn tvl(args: &[&str]) -> Output {
+    tvl_in(&workspace(), args, &[])
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// The exit status, asserting the process was not killed by a signal.
+fn code(o: &Output) -> i32 {
+    o.status.code().unwrap_or_else(|| panic!("tvl died of a signal: {:?}\n{}", o.status, stderr(o)))
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// The C prelude of the test plugins: the header, `pspring` — the built-in
+/// `spring` given `k`, K = k(1 + 2iξ)[[1, −1], [−1, 1]] — and macros.
+const PRELUDE: &str = r#"
+#include <math.h>
+#include <stdio.h>
+#include "tvl_plugin.h"
+
+#define UNUSED __attribute__((unused))
+
+static UNUSED int32_t pspring(const void *ud, const double *v, size_t n, double omega,
+                              double area, double depth, double out[8], char *msg,
+                              size_t len) {
+    (void)ud; (void)omega; (void)area; (void)depth;
+    if (n != 2) {
+        snprintf(msg, len, "expected 2 values, got %zu", n);
+        return TVL_STATUS_INTERNAL_ERROR;
+    }
+    double re = v[0], im = 2.0 * v[1] * v[0];
+    out[0] = re;  out[1] = im;
+    out[2] = -re; out[3] = -im;
+    out[4] = -re; out[5] = -im;
+    out[6] = re;  out[7] = im;
+    return TVL_STATUS_OK;
+}
+
+static UNUSED const TvlParam SPRING_PARAMS[] = {
+    {sizeof(TvlParam), TVL_PARAM_REQUIRED | TVL_PARAM_MIN_EXCLUSIVE, "k", "static stiffness",
+     0.0, 0.0, INFINITY, {1, 0, -2, 0}},
+    {sizeof(TvlParam), TVL_PARAM_MAX_EXCLUSIVE, "damp", "damping ratio", 0.0, 0.0, 1.0,
+     {0, 0, 0, 0}},
+};
+
+#define KIND(NAME, FN) {sizeof(TvlKind), 0, NAME, "a spring", SPRING_PARAMS, 2, FN, NULL}
+
+#define PLUGIN(KINDS) \
+    static const TvlPluginDescriptor DESC = {TVL_PLUGIN_ABI_VERSION, sizeof(TvlPluginDescriptor), \
+        "cplugin", "1.0", KINDS, sizeof(KINDS) / sizeof(KINDS[0])}; \
+    TVL_PLUGIN_EXPORT const TvlPluginDescriptor *tvl_plugin_entry(void) { return &DESC; }
+"#;
+
+const PSPRING: &str = r#"static const TvlKind KINDS[] = {KIND("pspring", pspring)}; PLUGIN(KINDS)"#;
+
+/// Compile a C file into the shared library `dir/lib<stem>.so`.
+fn cc(dir: &Path, stem: &str, src: &Path) -> PathBuf {
+    let lib = dir.join(lib_name(stem));
+    let include = workspace().join("crates/tvl-plugin/include");
+    let out = Command::new(std::env::var("CC").unwrap_or_else(|_| "cc".to_owned()))
+        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-shared", "-fPIC", "-I"])
+        .arg(&include)
+        .arg("-o")
+        .arg(&lib)
+        .arg(src)
+        .arg("-lm")
+        .output()
+        .expect("running the C compiler `cc` (set CC to use another)");
+    assert!(out.status.success(), "compiling {}:\n{}", src.display(), String::from_utf8_lossy(&out.stderr));
+    lib
+}
+
+/// Compile `PRELUDE + body` into `dir/lib<stem>.so`.
+fn c_plugin(dir: &Path, stem: &str, body: &str) -> PathBuf {
+    let src = dir.join(format!("{stem}.c"));
+    std::fs::write(&src, format!("{PRELUDE}\n{body}\n")).unwrap();
+    cc(dir, stem, &src)
+}
+
+/// Build the workspace's Rust plugin crates once per test binary, into a
+/// target directory of their own (so the nested cargo does not wait for the
+/// lock of the `cargo test` running us), and map each crate name to its
+/// cdylib, as cargo reports it.
+fn rust_plugins() -> &'static HashMap<String, PathBuf> {
+    static LIBS: OnceLock<HashMap<String, PathBuf>> = OnceLock::new();
+    LIBS.get_or_init(|| {
+        let target = Path::new(env!("CARGO_TARGET_TMPDIR")).join("plugin-target");
+        let out = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".to_owned()))
+            .arg("build")
+            .arg("--manifest-path")
+            .arg(workspace().join("Cargo.toml"))
+            .args(["-p", "zener-pad", "-p", "random-msd", "-p", "test-panic", "--message-format=json"])
+            .arg("--target-dir")
+            .arg(&target)
+            .env_remove("CARGO_BUILD_TARGET")
+            .output()
+            .expect("running cargo");
+        assert!(out.status.success(), "building the plugin crates:\n{}", String::from_utf8_lossy(&out.stderr));
+        let mut libs = HashMap::new();
+        for line in String::from_utf8_lossy(&out.stdout).lines() {
+            let Ok(msg) = serde_json::from_str::<Value>(line) else { continue };
+            if msg["reason"] != "compiler-artifact" {
+                continue;
+            }
+            let kinds = msg["target"]["kind"].as_array().cloned().unwrap_or_default();
+            if !kinds.iter().any(|k| k == "cdylib") {
+                continue;
+            }
+            let name = msg["target"]["name"].as_str().unwrap().replace('_', "-");
+            let suffix = std::env::consts::DLL_SUFFIX;
+            let lib = msg["filenames"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter_map(Value::as_str)
+                .find(|f| f.ends_with(suffix))
+                .unwrap_or_else(|| panic!("no {suffix} among the artifacts of {name}: {msg}"));
+            libs.insert(name, PathBuf::from(lib));
+        }
+        for want in ["zener-pad", "random-msd", "test-panic"] {
+            assert!(libs.contains_key(want), "cargo reported no cdylib for {want}: {libs:?}");
+        }
+        libs
+    })
+}
+
+fn rust_plugin(name: &str) -> &'static Path {
+    &rust_plugins()[name]
+}
+
+/// A .tvl line that loads the library at `lib` (an absolute path).
+fn plugin_line(lib: &Path) -> String {
+    format!("plugin \"{}\"\n", lib.display())
+}
+
+/// A track with a pad between the axle and the sleeper, the pad's statement given.
+fn pad_track(name: &str, pad: &str) -> String {
+    format!(
+        "track {name} {{
+  mass_spring wagon mass=21300kg f0=3Hz damp=10%
+  mass axle mass=1200kg
+  {pad}
+  mass sleeper mass=300kg
+  spread angle=26.6deg length=2.6m width=0.3m
+  layer ballast thickness=0.6m rho=1800kg/m3 E=150MPa damp=15%
+  rock floor rho=2700kg/m3 cp=5000m/s
+  load axle 1kN
+}}
+"
+    )
+}
+
+/// Write `text` to `dir/name` and return its path.
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// `tvl solve --format json` of a file, asserting success.
+fn solve_json(file: &Path, extra: &[&str]) -> Value {
+    let mut args = extra.to_vec();
+    args.extend(["solve", s(file), "--format", "json"]);
+    let o = tvl(&args);
+    assert_eq!(code(&o), 0, "tvl {args:?}:\n{}", stderr(&o));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+/// `tvl check --format json` of a file: (exit status, diagnostics).
+fn check_json(file: &Path, extra: &[&str]) -> (i32, Vec<Value>) {
+    let mut args = extra.to_vec();
+    args.extend(["check", "--format", "json", s(file)]);
+    let o = tvl(&args);
+    let v: Value = serde_json::from_slice(&o.stdout)
+        .unwrap_or_else(|e| panic!("tvl {args:?}: not JSON ({e}):\n{}\n{}", stdout(&o), stderr(&o)));
+    (code(&o), v["diagnostics"].as_array().unwrap().clone())
+}
+
+/// Every number of a JSON value, in order (for comparing two solutions).
+fn numbers(v: &Value, out: &mut Vec<f64>) {
+    match v {
+        Value::Number(n) => out.push(n.as_f64().unwrap()),
+        Value::Array(a) => a.iter().for_each(|x| numbers(x, out)),
+        Value::Object(o) => o.values().for_each(|x| numbers(x, out)),
+        _ => {}
+    }
+}
+
+/// Assert two solved tracks agree: every array of numbers to `rel` of its
+/// largest magnitude (a component of a displacement near zero is compared at
+/// the scale of its array).
+fn assert_same_track(a: &Value, b: &Value, rel: f64) {
+    let fields =
+        [("nodes", &a["nodes"], &b["nodes"]), ("floor", &a["floor"], &b["floor"]), ("bands", &a["bands"], &b["bands"])];
+    for (what, x, y) in fields {
+        let keys: Vec<String> = match x {
+            Value::Object(o) => o.keys().cloned().collect(),
+            _ => vec![String::new()],
+        };
+        for key in keys {
+            let (xa, ya) = if key.is_empty() { (x, y) } else { (&x[&key], &y[&key]) };
+            let (mut p, mut q) = (Vec::new(), Vec::new());
+            numbers(xa, &mut p);
+            numbers(ya, &mut q);
+            assert_eq!(p.len(), q.len(), "{what}.{key}: lengths differ");
+            let scale = p.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for (i, (u, v)) in p.iter().zip(&q).enumerate() {
+                assert!((u - v).abs() <= rel * scale, "{what}.{key}[{i}]: {u} vs {v} (scale {scale})");
+            }
+        }
+    }
+}
+
+fn assert_plugin_diagnostic(diags: &[Value], needles: &[&str]) {
+    let found = diags.iter().find(|d| d["code"] == "tvl::plugin");
+    let Some(d) = found else { panic!("no tvl::plugin diagnostic among {diags:#?}") };
+    assert_eq!(d["severity"], "error");
+    let msg = d["message"].as_str().unwrap();
+    for n in needles {
+        assert!(msg.contains(n), "`{n}` not in the message: {msg}");
+    }
+}
+
+// ------------------------------------------------ a plugin spring = `spring`
+
+#[test]
+fn a_plugin_spring_gives_the_numbers_of_the_builtin_spring() {
+    let dir = scratch("pspring");
+    let lib = c_plugin(&dir, "pspring", PSPRING);
+    let file = write(
+        &dir,
+        "pads.tvl",
+        &format!(
+            "{}{}{}",
+            plugin_line(&lib),
+            pad_track("builtin", "spring pad k=500MN/m damp=10%"),
+            pad_track("plugin", "pspring pad k=500MN/m damp=10%")
+        ),
+    );
+    let v = solve_json(&file, &[]);
+    let tracks = v["tracks"].as_array().unwrap();
+    assert_eq!(tracks.len(), 2);
+    assert_eq!(tracks[0]["frequency_hz"], tracks[1]["frequency_hz"]);
+    assert_same_track(&tracks[0], &tracks[1], 1e-12);
+}
+
+#[test]
+fn plugin_parameters_get_the_builtin_checks() {
+    let dir = scratch("pspring_params");
+    let lib = c_plugin(&dir, "pspring", PSPRING);
+    let file = write(
+        &dir,
+        "bad.tvl",
+        &format!(
+            "{}{}{}{}{}{}",
+            plugin_line(&lib),
+            pad_track("a", "pspring pad k=-5MN/m"),
+            pad_track("b", "pspring pad k=5MPa"),
+            pad_track("c", "pspring pad k=5MN/m kk=5MN/m"),
+            pad_track("d", "pspring pad damp=1%"),
+            pad_track("e", "pspring pad k=5MN/m damp=1")
+        ),
+    );
+    let (status, diags) = check_json(&file, &[]);
+    assert_eq!(status, 1);
+    let codes: Vec<&str> = diags.iter().map(|d| d["code"].as_str().unwrap()).collect();
+    for want in ["tvl::range", "tvl::dimension", "tvl::unknown_param", "tvl::missing_param"] {
+        assert!(codes.contains(&want), "no {want} among {diags:#?}");
+    }
+    assert_eq!(diags.iter().filter(|d| d["code"] == "tvl::range").count(), 2, "{diags:#?}");
+    let unknown = diags.iter().find(|d| d["code"] == "tvl::unknown_param").unwrap();
+    assert!(unknown["help"].as_str().unwrap().contains("`k`"), "{unknown:#}");
+}
+
+// ------------------------------------------------------- the example plugins
+
+#[test]
+fn the_c_example_builds_with_cc_and_solves() {
+    let dir = scratch("c_example");
+    let example = workspace().join("plugins/c-example");
+    cc(&dir, "kelvin", &example.join("kelvin.c"));
+    // the example file as shipped, beside the library: `plugin "kelvin"`
+    let file = dir.join("kelvin.tvl");
+    std::fs::copy(example.join("kelvin.tvl"), &file).unwrap();
+    let o = tvl_in(&dir, &["solve", "kelvin.tvl"], &[]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(stdout(&o).contains("insertion loss of viscous_pad against hysteretic_pad"), "{}", stdout(&o));
+
+    // a mass on the Kelvin–Voigt element on a rigid floor:
+    // F_floor/F = K/(K − Mω²), K = k + iωc
+    let (m, k, c) = (100.0, 1e6, 300.0);
+    let text = format!(
+        "plugin \"kelvin\"\nfrequency 1Hz..50Hz step=0.25Hz\nbands third-octave 2Hz..40Hz\n\
+         track t {{\n  mass top mass={m}kg\n  kelvin el k={k}N/m c={c}N*s/m\n  \
+         spread area=1m2 angle=0deg\n  rock floor rho=2700kg/m3 cp=5000m/s\n  load top 1N\n}}\n"
+    );
+    let v = solve_json(&write(&dir, "sdof.tvl", &text), &[]);
+    let t = &v["tracks"][0];
+    for (f, force) in t["frequency_hz"].as_array().unwrap().iter().zip(t["floor"]["force_n"].as_array().unwrap()) {
+        let w = 2.0 * std::f64::consts::PI * f.as_f64().unwrap();
+        let (kr, ki) = (k - m * w * w, w * c); // K − Mω²
+        let den = kr * kr + ki * ki;
+        // K / (K − Mω²) with K = k + iωc
+        let (re, im) = ((k * kr + w * c * ki) / den, (w * c * kr - k * ki) / den);
+        let (fr, fi) = (force[0].as_f64().unwrap(), force[1].as_f64().unwrap());
+        let scale = re.hypot(im);
+        assert!((fr - re).hypot(fi - im) <= 1e-12 * scale, "{f} Hz: {fr} + {fi}i vs {re} + {im}i");
+    }
+}
+
+#[test]
+fn random_msd_without_scatter_is_the_builtin_mat() {
+    let dir = scratch("random_msd_mat");
+    let lib = rust_plugin("random-msd");
+    let layer = |kind: &str| {
+        format!(
+            "track {kind} {{
+  mass sleeper mass=300kg
+  spread angle=26.6deg length=2.6m width=0.3m
+  layer ballast thickness=0.3m rho=2100kg/m3 E=200MPa damp=15%
+  {}
+  rock floor rho=2700kg/m3 cp=5000m/s
+  load sleeper 1kN
+}}
+",
+            if kind == "mat" {
+                "mat granular thickness=0.4m s=500MN/m3 rho=2100kg/m3 damp=2%".to_owned()
+            } else {
+                format!(
+                    "random_msd granular thickness=0.4m n={kind_n} cov=0 seed=3 E=200MPa rho=2100kg/m3",
+                    kind_n = &kind[1..]
+                )
+            }
+        )
+    };
+    let text = format!("{}{}{}{}", plugin_line(lib), layer("mat"), layer("n1"), layer("n1000"));
+    let v = solve_json(&write(&dir, "layers.tvl", &text), &[]);
+    let t = v["tracks"].as_array().unwrap();
+    // the node depths and areas too: the plugin's thickness advances the spread
+    assert_eq!(t[0]["footprint_area_m2"], t[1]["footprint_area_m2"]);
+    assert_same_track(&t[0], &t[1], 1e-12);
+    assert_same_track(&t[0], &t[2], 1e-12);
+}
+
+#[test]
+fn random_msd_fig4c_example_runs_and_one_path_is_the_mean_layer() {
+    let dir = scratch("fig4c");
+    let example = workspace().join("plugins/random-msd/examples/fig4c.tvl");
+    let text = std::fs::read_to_string(example).unwrap();
+    let line = text.lines().find(|l| l.starts_with("plugin ")).unwrap();
+    let text = text.replace(line, plugin_line(rust_plugin("random-msd")).trim_end());
+    let v = solve_json(&write(&dir, "fig4c.tvl", &text), &[]);
+    let tracks: HashMap<&str, &Value> =
+        v["tracks"].as_array().unwrap().iter().map(|t| (t["name"].as_str().unwrap(), t)).collect();
+    assert_eq!(tracks.len(), 7);
+    // n = 1 is the mean layer whatever the scatter: the `mat` with 2 %
+    assert_same_track(tracks["n1"], tracks["sdof_2pct"], 1e-12);
+    // and 1000 random paths smear the 246 Hz resonance: the largest floor
+    // force over the grid drops several-fold
+    let peak = |t: &Value| {
+        t["floor"]["force_n"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .fold(0.0f64, |m, z| m.max(z[0].as_f64().unwrap().hypot(z[1].as_f64().unwrap())))
+    };
+    let (one, many, damped) = (peak(tracks["n1"]), peak(tracks["n1000"]), peak(tracks["sdof_23pct"]));
+    assert!(many < 0.3 * one, "peak |F|: n=1 {one} N, n=1000 {many} N");
+    assert!(many < 1.5 * damped && many > 0.75 * damped, "peak |F|: n=1000 {many} N, 23 % mat {damped} N");
+}
+
+#[test]
+fn zener_pad_loads_and_solves() {
+    let dir = scratch("zener");
+    let text = format!(
+        "{}{}",
+        plugin_line(rust_plugin("zener-pad")),
+        pad_track("soft", "zener_pad pad k0=500MN/m kinf=1500MN/m tau=0.2ms alpha=1")
+    );
+    let v = solve_json(&write(&dir, "zener.tvl", &text), &[]);
+    assert_eq!(v["tracks"][0]["name"], "soft");
+}
+
+// ------------------------------------------- malformed plugins: load time
+
+/// Load the library at `lib` by a `plugin` statement in a file whose track
+/// is otherwise fine; expect exactly one error, a `tvl::plugin` naming the
+/// problem, and status 1 from both `check` and `solve`.
+fn assert_rejected_at_load(test: &str, lib: &Path, needles: &[&str]) {
+    let dir = lib.parent().unwrap();
+    let file =
+        write(dir, &format!("{test}.tvl"), &format!("{}{}", plugin_line(lib), pad_track("t", "spring pad k=1GN/m")));
+    let (status, diags) = check_json(&file, &[]);
+    assert_eq!(status, 1, "{diags:#?}");
+    assert_eq!(diags.len(), 1, "{diags:#?}");
+    assert_plugin_diagnostic(&diags, needles);
+    assert_eq!(diags[0]["line"], 1);
+    let o = tvl(&["solve", s(&file)]);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
+    assert!(stderr(&o).contains("tvl::plugin"), "{}", stderr(&o));
+    assert!(stdout(&o).is_empty(), "{}", stdout(&o));
+}
+
+#[test]
+fn entry_returning_null() {
+    let dir = scratch("null_entry");
+    let lib = c_plugin(
+        &dir,
+        "null_entry",
+        "TVL_PLUGIN_EXPORT const TvlPluginDescriptor *tvl_plugin_entry(void) { return NULL; }",
+    );
+    assert_rejected_at_load(
+        "null_entry",
+        &lib,
+        &["cannot load plugin", "`tvl_plugin_entry` returned a null descriptor"],
+    );
+}
+
+#[test]
+fn entry_symbol_missing() {
+    let dir = scratch("no_symbol");
+    let lib = c_plugin(&dir, "no_symbol", "TVL_PLUGIN_EXPORT int not_the_entry(void) { return 1; }");
+    assert_rejected_at_load("no_symbol", &lib, &["does not export the symbol `tvl_plugin_entry`"]);
+}
+
+#[test]
+fn file_not_a_library() {
+    let dir = scratch("not_a_library");
+    let lib = write(&dir, &lib_name("text"), "this is a text file, not a shared library\n");
+    assert_rejected_at_load("not_a_library", &lib, &["not a loadable shared library"]);
+}
+
+#[test]
+fn missing_file_names_where_it_looked() {
+    let dir = scratch("missing");
+    let lib = dir.join(lib_name("nowhere"));
+    assert_rejected_at_load("missing", &lib, &["no such file", "looked at"]);
+}
+
+/// A descriptor that is only the 8-byte header.
+fn header_only(version: u32, size: u32) -> String {
+    format!(
+        "static const uint32_t HEADER[2] = {{{version}u, {size}u}};\n\
+         TVL_PLUGIN_EXPORT const TvlPluginDescriptor *tvl_plugin_entry(void) {{\n\
+             return (const TvlPluginDescriptor *)(const void *)HEADER;\n\
+         }}"
+    )
+}
+
+#[test]
+fn abi_versions_0_and_2() {
+    for v in [0, 2] {
+        let dir = scratch(&format!("abi_{v}"));
+        let lib = c_plugin(&dir, &format!("abi_{v}"), &header_only(v, 40));
+        assert_rejected_at_load(
+            &format!("abi_{v}"),
+            &lib,
+            &[&format!("abi_version {v} not supported (this host speaks 1)")],
+        );
+    }
+}
+
+#[test]
+fn struct_size_too_small() {
+    let dir = scratch("small");
+    let lib = c_plugin(&dir, "small", &header_only(1, 16));
+    assert_rejected_at_load("small", &lib, &["struct_size too small in `struct_size` (16 < "]);
+    let dir = scratch("small_kind");
+    let lib = c_plugin(
+        &dir,
+        "small_kind",
+        r#"static const TvlKind KINDS[] = {{16, 0, "pspring", NULL, SPRING_PARAMS, 2, pspring, NULL}}; PLUGIN(KINDS)"#,
+    );
+    assert_rejected_at_load("small_kind", &lib, &["struct_size too small in `kinds[0].struct_size` (16 < "]);
+}
+
+#[test]
+fn a_kind_named_like_a_builtin() {
+    let dir = scratch("named_mat");
+    let lib = c_plugin(&dir, "named_mat", r#"static const TvlKind KINDS[] = {KIND("mat", pspring)}; PLUGIN(KINDS)"#);
+    assert_rejected_at_load("named_mat", &lib, &["kind `mat` is named like a built-in kind"]);
+}
+
+// ------------------------------------------ malformed plugins: solve time
+
+/// Solve a file with one track whose pad is `pad` (a kind of the plugin at
+/// `lib`): `check` passes, `solve` fails with a `tvl::plugin` diagnostic that
+/// names the plugin, the kind, the component and the frequency, and status 1.
+fn assert_rejected_at_solve(test: &str, lib: &Path, pad: &str, needles: &[&str]) -> String {
+    let dir = scratch(test);
+    let file = write(&dir, "t.tvl", &format!("{}{}", plugin_line(lib), pad_track("t", pad)));
+    let (status, diags) = check_json(&file, &[]);
+    assert_eq!((status, diags.len()), (0, 0), "{diags:#?}");
+    for format in ["table", "json"] {
+        let out = dir.join("out");
+        let o = tvl(&["solve", s(&file), "--format", format, "--output", s(&out)]);
+        assert_eq!(code(&o), 1, "{}", stderr(&o));
+        assert!(!out.exists(), "an output was written");
+        let err = stderr(&o);
+        assert!(err.contains("tvl::plugin"), "{err}");
+        for n in needles {
+            assert!(err.contains(n), "`{n}` not in:\n{err}");
+        }
+    }
+    stderr(&tvl(&["solve", s(&file)]))
+}
+
+const BAD_RESULTS: &str = r#"
+static int32_t nan_k(const void *ud, const double *v, size_t n, double omega, double area,
+                     double depth, double out[8], char *msg, size_t len) {
+    int32_t s = pspring(ud, v, n, omega, area, depth, out, msg, len);
+    if (omega > 2.0 * 3.14159265358979 * 12.5) out[1] = NAN; /* from 13 Hz */
+    return s;
+}
+static int32_t lopsided(const void *ud, const double *v, size_t n, double omega, double area,
+                        double depth, double out[8], char *msg, size_t len) {
+    int32_t s = pspring(ud, v, n, omega, area, depth, out, msg, len);
+    out[4] *= 1.01; /* K21 != K12 */
+    return s;
+}
+static int32_t refuses(const void *ud, const double *v, size_t n, double omega, double area,
+                       double depth, double out[8], char *msg, size_t len) {
+    (void)ud; (void)v; (void)n; (void)omega; (void)area; (void)depth; (void)out;
+    snprintf(msg, len, "k must not exceed 1 GN/m here");
+    return TVL_STATUS_INVALID_PARAMETERS;
+}
+static const TvlKind KINDS[] = {KIND("nan_k", nan_k), KIND("lopsided", lopsided), KIND("refuses", refuses)};
+PLUGIN(KINDS)
+"#;
+
+#[test]
+fn a_non_finite_result() {
+    let dir = scratch("bad_results_nan");
+    let lib = c_plugin(&dir, "bad", BAD_RESULTS);
+    assert_rejected_at_solve(
+        "nan",
+        &lib,
+        "nan_k pad k=500MN/m",
+        &[
+            "plugin `cplugin`",
+            "kind `nan_k`",
+            "component `pad`",
+            "track `t`",
+            "at 13 Hz",
+            "non-finite",
+            "K11 = 500000000 + NaNi",
+        ],
+    );
+}
+
+#[test]
+fn an_asymmetric_result() {
+    let dir = scratch("bad_results_asym");
+    let lib = c_plugin(&dir, "bad", BAD_RESULTS);
+    assert_rejected_at_solve(
+        "asym",
+        &lib,
+        "lopsided pad k=500MN/m",
+        &["kind `lopsided`", "component `pad`", "at 10 Hz", "non-symmetric", "K12 and K21 differ by 9.901e-3"],
+    );
+}
+
+#[test]
+fn a_refusal_with_a_status_and_message() {
+    let dir = scratch("bad_results_status");
+    let lib = c_plugin(&dir, "bad", BAD_RESULTS);
+    assert_rejected_at_solve(
+        "refuses",
+        &lib,
+        "refuses pad k=5GN/m",
+        &["kind `refuses`", "component `pad`", "status 1 (invalid parameters): k must not exceed 1 GN/m here"],
+    );
+}
+
+#[test]
+fn a_panicking_plugin() {
+    let err = assert_rejected_at_solve(
+        "panic",
+        rust_plugin("test-panic"),
+        "panicky pad mode=1",
+        &[
+            "plugin `test-panic`",
+            "kind `panicky`",
+            "component `pad`",
+            "at 10 Hz",
+            "status 4 (panic)",
+            "deliberate panic at ω = 62.83",
+        ],
+    );
+    // the plugin's default panic hook printed its message; the host did not
+    // panic (its status was 1, not 101) and said which plugin failed
+    assert!(err.contains("panicked at plugins/test-panic/src/lib.rs"), "{err}");
+}
+
+#[test]
+fn random_msd_needs_a_spread() {
+    let text = "track t {
+  mass top mass=20t
+  random_msd layer thickness=0.4m n=10 cov=0.3 E=200MPa rho=2100kg/m3
+  spread area=1m2 angle=0deg
+  rock floor rho=2700kg/m3 cp=5000m/s
+  load top 1kN
+}
+";
+    let dir = scratch("random_msd_spread");
+    let file = write(&dir, "t.tvl", &format!("{}{text}", plugin_line(rust_plugin("random-msd"))));
+    let o = tvl(&["solve", s(&file)]);
+    assert_eq!(code(&o), 1);
+    let err = stderr(&o);
+    assert!(err.contains("tvl::plugin") && err.contains("random_msd needs a spread above it"), "{err}");
+    assert!(err.contains("component `layer`") && err.contains("at 10 Hz"), "{err}");
+}
+
+// ------------------------------------------------- where libraries are found
+
+#[test]
+fn a_plugin_statement_is_resolved_relative_to_the_file() {
+    let dir = scratch("relative");
+    std::fs::create_dir_all(dir.join("model/libs")).unwrap();
+    c_plugin(&dir.join("model/libs"), "pspring", PSPRING);
+    let file = write(
+        &dir.join("model"),
+        "m.tvl",
+        &format!("plugin \"libs/{}\"\n{}", lib_name("pspring"), pad_track("t", "pspring pad k=1GN/m")),
+    );
+    // from another working directory: relative to the file, not to the cwd
+    for cwd in [dir.clone(), std::env::temp_dir()] {
+        let o = tvl_in(&cwd, &["check", s(&file)], &[]);
+        assert_eq!(code(&o), 0, "{}", stderr(&o));
+    }
+    // the platform's naming from a bare stem: `plugin "libs/pspring"`
+    let file = write(
+        &dir.join("model"),
+        "stem.tvl",
+        &format!("plugin \"libs/pspring\"\n{}", pad_track("t", "pspring pad k=1GN/m")),
+    );
+    assert_eq!(code(&tvl(&["check", s(&file)])), 0);
+}
+
+#[test]
+fn tvl_plugin_path_is_searched_after_the_file_folder() {
+    let dir = scratch("search_path");
+    let libs = dir.join("libs");
+    std::fs::create_dir_all(&libs).unwrap();
+    c_plugin(&libs, "pspring", PSPRING);
+    let file = write(&dir, "m.tvl", &format!("plugin \"pspring\"\n{}", pad_track("t", "pspring pad k=1GN/m")));
+    let o = tvl(&["check", s(&file)]);
+    assert_eq!(code(&o), 1);
+    assert!(stderr(&o).contains("tvl::plugin") && stderr(&o).contains("no such file"), "{}", stderr(&o));
+    let path = std::env::join_paths([dir.join("empty"), libs.clone()]).unwrap();
+    let o = tvl_in(&workspace(), &["--verbose", "check", s(&file)], &[("TVL_PLUGIN_PATH", path.to_str().unwrap())]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(stderr(&o).contains(&format!("from {}", libs.canonicalize().unwrap().join(lib_name("pspring")).display())));
+}
+
+#[test]
+fn the_plugin_option_loads_a_library_for_every_file() {
+    let dir = scratch("option");
+    let lib = c_plugin(&dir, "pspring", PSPRING);
+    let file = write(&dir, "m.tvl", &pad_track("t", "pspring pad k=1GN/m"));
+    let (status, diags) = check_json(&file, &[]);
+    assert_eq!(status, 1);
+    assert!(diags.iter().any(|d| d["code"] == "tvl::unknown_kind"), "{diags:#?}");
+    let (status, diags) = check_json(&file, &["--plugin", s(&lib)]);
+    assert_eq!((status, diags.len()), (0, 0), "{diags:#?}");
+    // and after the subcommand too (a global option)
+    let o = tvl(&["solve", s(&file), "--plugin", s(&lib), "--format", "json"]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    // a broken --plugin is a usage error, before any file is read
+    let o = tvl(&["--plugin", s(&dir.join("missing.so")), "check", s(&file)]);
+    assert_eq!(code(&o), 2);
+    assert!(stderr(&o).contains("cannot load plugin"), "{}", stderr(&o));
+}
+
+#[test]
+fn no_plugins_loads_nothing_and_only_warns() {
+    let dir = scratch("no_plugins");
+    let lib = c_plugin(&dir, "pspring", PSPRING);
+    let text = format!(
+        "{}plugin \"{}\"\n{}",
+        plugin_line(&lib),
+        dir.join("does-not-exist.so").display(),
+        pad_track("t", "pspring pad k=1GN/m")
+    );
+    let file = write(&dir, "m.tvl", &text);
+    let (status, _) = check_json(&file, &[]);
+    assert_eq!(status, 1, "the missing library is an error when plugins load");
+    let (status, diags) = check_json(&file, &["--no-plugins"]);
+    assert_eq!(status, 0, "{diags:#?}");
+    assert!(!diags.is_empty());
+    for d in &diags {
+        assert_eq!(d["severity"], "warning", "{d:#}");
+        assert!(d["code"].as_str().unwrap().starts_with("tvl::warning::"), "{d:#}");
+    }
+    let o = tvl(&["--no-plugins", "--verbose", "--plugin", s(&lib), "check", s(&file)]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(!stderr(&o).contains("loaded plugin"), "{}", stderr(&o));
+}
+
+#[test]
+fn verbose_says_where_each_library_came_from() {
+    let dir = scratch("verbose");
+    let lib = c_plugin(&dir, "pspring", PSPRING);
+    let file = write(
+        &dir,
+        "m.tvl",
+        &format!("{}{}", plugin_line(rust_plugin("zener-pad")), pad_track("t", "pspring pad k=1GN/m")),
+    );
+    let o = tvl(&["--verbose", "--plugin", s(&lib), "check", s(&file)]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let err = stderr(&o);
+    let canon = |p: &Path| p.canonicalize().unwrap().display().to_string();
+    assert!(err.contains(&format!("loaded plugin `cplugin` 1.0 from {} (kinds: pspring)", canon(&lib))), "{err}");
+    assert!(
+        err.contains(&format!(
+            "loaded plugin `zener-pad` 0.1.0 from {} (kinds: zener_pad)",
+            canon(rust_plugin("zener-pad"))
+        )),
+        "{err}"
+    );
+    // quiet without it
+    let o = tvl(&["--plugin", s(&lib), "check", s(&file)]);
+    assert!(!stderr(&o).contains("loaded plugin"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_library_named_twice_is_loaded_once() {
+    let dir = scratch("twice");
+    let lib = c_plugin(&dir, "pspring", PSPRING);
+    let text = format!("{0}{0}{1}", plugin_line(&lib), pad_track("t", "pspring pad k=1GN/m"));
+    let file = write(&dir, "m.tvl", &text);
+    let o = tvl(&["--verbose", "--plugin", s(&lib), "check", s(&file)]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let err = stderr(&o);
+    assert_eq!(err.matches("loaded plugin `cplugin`").count(), 1, "{err}");
+    assert_eq!(err.matches("is already loaded").count(), 2, "{err}");
+    // but another library with a kind of the same name is refused
+    let other = scratch("twice_other");
+    let lib2 = c_plugin(&other, "pspring", PSPRING);
+    let file = write(
+        &dir,
+        "two.tvl",
+        &format!("{}{}{}", plugin_line(&lib), plugin_line(&lib2), pad_track("t", "pspring pad k=1GN/m")),
+    );
+    let (status, diags) = check_json(&file, &[]);
+    assert_eq!(status, 1);
+    assert_plugin_diagnostic(&diags, &["kind `pspring`", "already loaded"]);
+}
