@@ -23,8 +23,8 @@ use tvl_parser::{Plugins, Registry};
 /// A `.tvl` file describes one or more tracks in a rock tunnel — wagon, axle,
 /// rail pads, sleeper, ballast, mats, fills, the rock floor — and the insertion
 /// loss comparisons between them. tvl solves the paper's one-dimensional
-/// wagon–track–tunnel model per frequency and reports floor vibration, third-
-/// octave bands and insertion losses.
+/// wagon–track–tunnel model per frequency and reports floor vibration,
+/// third-octave bands and insertion losses.
 #[derive(Parser, Debug)]
 #[command(name = "tvl", version, about, long_about, after_help = EXAMPLES)]
 struct Cli {
