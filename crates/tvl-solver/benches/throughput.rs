@@ -3,6 +3,7 @@
 //! - the Table 2 examples at their 491 points and at 10^6 points;
 //! - chains of 10 … 10^4 elements (cost linear in elements × frequencies);
 //! - a 1000-point design sweep on 1 and on 2 threads.
+//!
 //! `cargo bench -p tvl-solver --bench throughput`; figures in docs/performance.md.
 
 use std::path::Path;
