@@ -70,7 +70,11 @@ fn compact(v: &Value, indent: usize, out: &mut String) {
 fn table_and_json_of_every_example() {
     for path in examples() {
         let name = path.file_stem().unwrap().to_string_lossy().to_string();
-        let out = tvl().arg("solve").arg(&path).current_dir(path.parent().unwrap().parent().unwrap()).output().unwrap();
+        // Relative to the repository root, so the snapshot names the file the
+        // same way on every machine.
+        let root = path.parent().unwrap().parent().unwrap();
+        let rel = Path::new("examples").join(path.file_name().unwrap());
+        let out = tvl().arg("solve").arg(&rel).current_dir(root).output().unwrap();
         assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
         let table = String::from_utf8(out.stdout).unwrap();
         insta::assert_snapshot!(format!("table-{name}"), table);
