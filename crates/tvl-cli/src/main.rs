@@ -3,9 +3,11 @@
 //! `tvl-solver`; this crate reads files, renders diagnostics and writes outputs.
 
 mod check;
+mod damping;
 mod files;
 mod fmt;
 mod lsp;
+mod optimize;
 mod output;
 mod plot;
 mod plugins;
@@ -85,6 +87,30 @@ enum Command {
     /// errors or (with --check) would change, 2 on a usage or I/O error.
     #[command(after_help = "Examples:\n  tvl fmt examples/*.tvl\n  tvl fmt --check examples/*.tvl")]
     Fmt(fmt::FmtArgs),
+    /// The apparent damping of a random granular layer (the paper's Fig. 4(d)).
+    ///
+    /// Builds N parallel spring–mass–spring load paths whose stiffness and
+    /// mass scatter with coefficient of variation --cov (as the `random-msd`
+    /// plugin), fits the single system that matches their transfer stiffness
+    /// and prints its damping ratio; a --cov range prints the curve.
+    ///
+    /// Exit status: 0 on success, 2 on a usage or I/O error.
+    #[command(
+        after_help = "Examples:\n  tvl damping --subsystems 1000 --cov 30%\n  tvl damping --subsystems 1000 --cov 0.05..0.5 --steps 10 --plot fig4d.svg"
+    )]
+    Damping(damping::DampingArgs),
+    /// Search every combination of the file's `choose` alternatives for the
+    /// cheapest design that meets its `limit`, and print the Pareto front of
+    /// cost against room level.
+    ///
+    /// The search is exhaustive and parallel, at most 10 000 designs (above
+    /// that it refuses). Exit status: 0 on success, 1 when the file has errors,
+    /// a design fails to solve or there are too many designs, 2 on a usage or
+    /// I/O error (or a file without `limit`).
+    #[command(
+        after_help = "Examples:\n  tvl optimize examples/optimize.tvl\n  tvl optimize examples/optimize.tvl --plot pareto.svg\n  tvl optimize examples/optimize.tvl --format json"
+    )]
+    Optimize(optimize::OptimizeArgs),
     /// Run the language server over standard input and output (for editors).
     ///
     /// Plugins are loaded only when the client sets the initialization option
@@ -141,6 +167,8 @@ fn main() -> ExitCode {
         Command::Solve(args) => solve::run(&args, &env),
         Command::Plot(args) => plot::run(&args, &env),
         Command::Fmt(args) => fmt::run(&args, &env),
+        Command::Optimize(args) => optimize::run(&args, &env),
+        Command::Damping(args) => damping::run(&args),
         Command::Lsp(_) => unreachable!("the language server is started above"),
     };
     ExitCode::from(code)

@@ -8,6 +8,7 @@ use clap::{Args, ValueEnum};
 use serde::Serialize;
 use tvl_parser::ir::Model;
 use tvl_parser::{Code, Diagnostic};
+use tvl_solver::levels::{Excited, LimitReport};
 use tvl_solver::{Complex64, ModelSolution, SolveError, SweepSolution, TrackSolution};
 
 use crate::files::{self, Source};
@@ -34,6 +35,10 @@ pub struct SolveArgs {
     /// CSV of third-octave band values instead of one row per frequency.
     #[arg(long)]
     pub bands: bool,
+    /// Exit with status 1 when any track exceeds the file's `limit` (status 2
+    /// when the file has no `limit` statement).
+    #[arg(long)]
+    pub require_limit: bool,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -70,13 +75,20 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
     };
     // The table and the band CSV need band values only: they stream, holding
     // no spectrum, so memory does not grow with the grid.
-    let bands_only = args.format == Format::Table || (args.format == Format::Csv && args.bands);
+    // A `roughness` needs every frequency's driving-point receptance: no streaming.
+    let roughness =
+        model.excitations.iter().any(|e| matches!(e.kind, tvl_parser::ir::ExcitationKind::Roughness { .. }));
+    let bands_only = !roughness && (args.format == Format::Table || (args.format == Format::Csv && args.bands));
     let solved = if bands_only {
         tvl_solver::solve_model_bands(model, tvl_solver::SolveOptions::default())
     } else {
         tvl_solver::solve_model(model)
     };
     let solved = solved.and_then(|s| Ok((s, sweeps::solve_all(model)?)));
+    if args.require_limit && model.limit.is_none() {
+        eprintln!("tvl: --require-limit: {} has no `limit` statement (e.g. `limit 32dBA transfer=NAME`)", src.name);
+        return 2;
+    }
     let (solution, sweeps) = match solved {
         Ok(s) => s,
         Err(e) => {
@@ -85,14 +97,24 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
             return 1;
         }
     };
+    let limit = tvl_solver::levels::assess_model(model, &solution);
+    let excited = tvl_solver::levels::excited_model(model, &solution);
     let result = output::emit(args.output.as_deref(), |w| match args.format {
         Format::Table => {
             write_table(w, &src, model, &solution)?;
+            write_excited_table(w, &solution, &excited)?;
+            if let Some(l) = &limit {
+                write_limit_table(w, model, &solution, l, &excited)?;
+            }
             sweeps::write_table(w, model, &sweeps)
         }
-        Format::Json => write_json(w, &solution, model, &sweeps),
+        Format::Json => write_json(w, &solution, model, &sweeps, limit.as_ref(), &excited),
         Format::Csv if args.bands => {
             write_csv_bands(w, &solution)?;
+            write_excited_csv(w, &solution, &excited)?;
+            if let Some(l) = &limit {
+                write_limit_csv(w, &solution, l)?;
+            }
             sweeps::write_csv(w, model, &sweeps)
         }
         Format::Csv => {
@@ -101,6 +123,19 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
         }
     });
     match result {
+        Ok(()) if args.require_limit && limit.as_ref().is_some_and(|l| !l.all_pass()) => {
+            let l = limit.as_ref().expect("checked above");
+            let failed: Vec<&str> =
+                l.tracks.iter().filter(|a| !a.pass).map(|a| solution.tracks[a.track].name.as_str()).collect();
+            eprintln!(
+                "tvl: --require-limit: over the limit of {} dB(A): {} ({} of {} tracks)",
+                fmt_db(l.limit_dba),
+                failed.join(", "),
+                failed.len(),
+                l.tracks.len()
+            );
+            1
+        }
         Ok(()) => 0,
         Err(msg) => {
             eprintln!("tvl: {msg}");
@@ -164,12 +199,13 @@ fn fmt_hz(f: f64) -> String {
 
 fn write_table(w: &mut dyn Write, src: &Source, model: &Model, sol: &ModelSolution) -> io::Result<()> {
     writeln!(w, "{}", src.name)?;
-    for (t, track) in sol.tracks.iter().zip(&model.tracks) {
+    for (ti, (t, track)) in sol.tracks.iter().zip(&model.tracks).enumerate() {
         let g = &track.grid;
+        let cost = model.track_cost(ti).map(|c| format!(", cost {c:.0} per m")).unwrap_or_default();
         writeln!(w)?;
         writeln!(
             w,
-            "track {} — {} nodes, {} frequencies {}–{} Hz, footprint {:.3} m²",
+            "track {} — {} nodes, {} frequencies {}–{} Hz, footprint {:.3} m²{cost}",
             t.name,
             t.nodes.len(),
             g.len(),
@@ -177,14 +213,16 @@ fn write_table(w: &mut dyn Write, src: &Source, model: &Model, sol: &ModelSoluti
             fmt_hz(g.frequency(g.len() - 1)),
             t.footprint_area_m2
         )?;
-        writeln!(w, "  {:>8}  {:>12}  {:>12}", "band Hz", "L_v dB", "L_F dB")?;
-        writeln!(w, "  {:>8}  {:>12}  {:>12}", "", "re 1e-9 m/s", "re 1 N")?;
+        writeln!(w, "  {:>8}  {:>12}  {:>12}  {:>12}", "band Hz", "L_v dB", "L_v dB", "L_F dB")?;
+        writeln!(w, "  {:>8}  {:>12}  {:>12}  {:>12}", "", "re 1e-9 m/s", "re 5e-8 m/s", "re 1 N")?;
+        let (_, din) = tvl_solver::levels::velocity_levels(&t.bands);
         for (i, nom) in t.bands.layout.nominal_hz.iter().enumerate() {
             writeln!(
                 w,
-                "  {:>8}  {:>12.2}  {:>12.2}",
+                "  {:>8}  {:>12.2}  {:>12.2}  {:>12.2}",
                 fmt_hz(*nom),
                 t.bands.floor_velocity_db[i],
+                din[i],
                 t.bands.floor_force_db[i]
             )?;
         }
@@ -205,6 +243,205 @@ fn write_table(w: &mut dyn Write, src: &Source, model: &Model, sol: &ModelSoluti
         }
     }
     Ok(())
+}
+
+fn fmt_db(x: f64) -> String {
+    format!("{x:.1}")
+}
+
+/// The noise-limit section: per track the room levels per band, the total in
+/// dB(A), pass/fail and the margin.
+fn write_excited_table(w: &mut dyn Write, sol: &ModelSolution, excited: &[Excited]) -> io::Result<()> {
+    for x in excited {
+        let t = &sol.tracks[x.track];
+        let (lv, din) = x.velocity_db();
+        let f = x.force_db();
+        writeln!(w)?;
+        writeln!(w, "track {} under its {} at {} (band force replaces the unit load)", t.name, x.kind, x.component)?;
+        writeln!(w, "  {:>8}  {:>12}  {:>12}  {:>12}", "band Hz", "F dB", "L_v dB", "L_v dB")?;
+        writeln!(w, "  {:>8}  {:>12}  {:>12}  {:>12}", "", "re 1 N", "re 1e-9 m/s", "re 5e-8 m/s")?;
+        for (i, nom) in t.bands.layout.nominal_hz.iter().enumerate() {
+            writeln!(w, "  {:>8}  {:>12.2}  {:>12.2}  {:>12.2}", fmt_hz(*nom), f[i], lv[i], din[i])?;
+        }
+    }
+    Ok(())
+}
+
+fn write_excited_csv(w: &mut dyn Write, sol: &ModelSolution, excited: &[Excited]) -> io::Result<()> {
+    for x in excited {
+        let t = &sol.tracks[x.track];
+        let (lv, din) = x.velocity_db();
+        let f = x.force_db();
+        writeln!(w)?;
+        writeln!(w, "# track {} under its {} at {}", t.name, x.kind, x.component)?;
+        writeln!(w, "nominal_hz,force_db,floor_velocity_db,floor_velocity_db_re_5e8")?;
+        for (i, nom) in t.bands.layout.nominal_hz.iter().enumerate() {
+            writeln!(w, "{nom},{},{},{}", f[i], lv[i], din[i])?;
+        }
+    }
+    Ok(())
+}
+
+#[derive(Serialize)]
+struct JsonExcited<'a> {
+    track: &'a str,
+    kind: &'a str,
+    component: &'a str,
+    nominal_hz: &'a [f64],
+    force_db: Vec<f64>,
+    floor_velocity_db: Vec<f64>,
+    floor_velocity_db_re_5e8: Vec<f64>,
+}
+
+fn json_excited<'a>(sol: &'a ModelSolution, x: &'a Excited) -> JsonExcited<'a> {
+    let (lv, din) = x.velocity_db();
+    JsonExcited {
+        track: &sol.tracks[x.track].name,
+        kind: x.kind,
+        component: &x.component,
+        nominal_hz: &sol.tracks[x.track].bands.layout.nominal_hz,
+        force_db: x.force_db(),
+        floor_velocity_db: lv,
+        floor_velocity_db_re_5e8: din,
+    }
+}
+
+fn write_limit_table(
+    w: &mut dyn Write,
+    model: &Model,
+    sol: &ModelSolution,
+    l: &LimitReport,
+    excited: &[Excited],
+) -> io::Result<()> {
+    writeln!(w)?;
+    writeln!(
+        w,
+        "noise limit {} dB(A) in the room, transfer {} ({} method): L_p = L_v(re 1e-9 m/s) + transfer",
+        fmt_db(l.limit_dba),
+        l.transfer,
+        l.method.as_str()
+    )?;
+    for a in &l.tracks {
+        let r = &a.levels;
+        writeln!(w)?;
+        let under = match excited.iter().find(|x| x.track == a.track) {
+            Some(x) => format!(" (under its {} at {})", x.kind, x.component),
+            None => String::new(),
+        };
+        let cost = model.track_cost(a.track).map(|c| format!(", cost {c:.0} per m")).unwrap_or_default();
+        writeln!(
+            w,
+            "track {}{under} — {:.1} dB(A): {}, margin {:+.1} dB{cost}",
+            sol.tracks[a.track].name,
+            r.total_dba,
+            if a.pass { "PASS" } else { "FAIL" },
+            a.margin_db
+        )?;
+        writeln!(
+            w,
+            "  {:>8}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}",
+            "band Hz", "L_v dB", "transfer", "L_p dB", "A dB", "L_pA dBA"
+        )?;
+        for i in 0..r.nominal_hz.len() {
+            writeln!(
+                w,
+                "  {:>8}  {:>9.2}  {:>9.2}  {:>9.2}  {:>9.2}  {:>9.2}",
+                fmt_hz(r.nominal_hz[i]),
+                r.velocity_db[i],
+                r.transfer_db[i],
+                r.room_db[i],
+                r.a_weighting_db[i],
+                r.room_dba[i]
+            )?;
+        }
+    }
+    let failed = l.tracks.iter().filter(|a| !a.pass).count();
+    writeln!(w)?;
+    writeln!(w, "{} of {} tracks meet the limit", l.tracks.len() - failed, l.tracks.len())?;
+    if let Some((a, c)) = cheapest_passing(model, l) {
+        writeln!(
+            w,
+            "cheapest track that meets the limit: {} (cost {c:.0} per m, {:.1} dB(A))",
+            sol.tracks[a.track].name, a.levels.total_dba
+        )?;
+    }
+    Ok(())
+}
+
+/// Among the tracks that meet the limit and have a cost, the cheapest (the
+/// quieter one on a tie).
+fn cheapest_passing<'a>(model: &Model, l: &'a LimitReport) -> Option<(&'a tvl_solver::levels::Assessment, f64)> {
+    l.tracks
+        .iter()
+        .filter(|a| a.pass)
+        .filter_map(|a| Some((a, model.track_cost(a.track)?)))
+        .min_by(|x, y| x.1.total_cmp(&y.1).then(x.0.levels.total_dba.total_cmp(&y.0.levels.total_dba)))
+}
+
+fn write_limit_csv(w: &mut dyn Write, sol: &ModelSolution, l: &LimitReport) -> io::Result<()> {
+    writeln!(w)?;
+    writeln!(w, "# noise limit {} dB(A), transfer {} ({} method)", l.limit_dba, l.transfer, l.method.as_str())?;
+    writeln!(w, "track,total_dba,limit_dba,margin_db,pass")?;
+    for a in &l.tracks {
+        writeln!(w, "{},{},{},{},{}", sol.tracks[a.track].name, a.levels.total_dba, l.limit_dba, a.margin_db, a.pass)?;
+    }
+    Ok(())
+}
+
+#[derive(Serialize)]
+struct JsonLimit<'a> {
+    limit_dba: f64,
+    transfer: &'a str,
+    transfer_method: &'a str,
+    all_pass: bool,
+    /// The cheapest track that meets the limit, among those with a cost.
+    cheapest_passing: Option<&'a str>,
+    tracks: Vec<JsonAssessment<'a>>,
+}
+
+#[derive(Serialize)]
+struct JsonAssessment<'a> {
+    track: &'a str,
+    /// The track's cost per metre (`null` without `cost` statements).
+    cost_per_m: Option<f64>,
+    total_dba: f64,
+    margin_db: f64,
+    pass: bool,
+    nominal_hz: &'a [f64],
+    floor_velocity_db: &'a [f64],
+    floor_velocity_db_re_5e8: &'a [f64],
+    transfer_db: &'a [f64],
+    room_db: &'a [f64],
+    a_weighting_db: &'a [f64],
+    room_dba: &'a [f64],
+}
+
+fn json_limit<'a>(model: &Model, sol: &'a ModelSolution, l: &'a LimitReport) -> JsonLimit<'a> {
+    JsonLimit {
+        limit_dba: l.limit_dba,
+        transfer: &l.transfer,
+        transfer_method: l.method.as_str(),
+        all_pass: l.all_pass(),
+        cheapest_passing: cheapest_passing(model, l).map(|(a, _)| sol.tracks[a.track].name.as_str()),
+        tracks: l
+            .tracks
+            .iter()
+            .map(|a| JsonAssessment {
+                track: &sol.tracks[a.track].name,
+                cost_per_m: model.track_cost(a.track),
+                total_dba: a.levels.total_dba,
+                margin_db: a.margin_db,
+                pass: a.pass,
+                nominal_hz: &a.levels.nominal_hz,
+                floor_velocity_db: &a.levels.velocity_db,
+                floor_velocity_db_re_5e8: &a.levels.velocity_db_din,
+                transfer_db: &a.levels.transfer_db,
+                room_db: &a.levels.room_db,
+                a_weighting_db: &a.levels.a_weighting_db,
+                room_dba: &a.levels.room_dba,
+            })
+            .collect(),
+    }
 }
 
 // ---------------------------------------------------------------------------
@@ -229,6 +466,10 @@ struct JsonModel<'a> {
     tracks: Vec<JsonTrack<'a>>,
     comparisons: Vec<JsonComparison<'a>>,
     sweeps: Vec<sweeps::JsonSweep<'a>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    limit: Option<JsonLimit<'a>>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    excitations: Vec<JsonExcited<'a>>,
 }
 
 #[derive(Serialize)]
@@ -260,6 +501,7 @@ struct JsonFloor {
 struct JsonTrackBands<'a> {
     nominal_hz: &'a [f64],
     floor_velocity_db: &'a [f64],
+    floor_velocity_db_re_5e8: Vec<f64>,
     floor_force_db: &'a [f64],
 }
 
@@ -302,13 +544,22 @@ fn json_track(t: &TrackSolution) -> JsonTrack<'_> {
         bands: JsonTrackBands {
             nominal_hz: &t.bands.layout.nominal_hz,
             floor_velocity_db: &t.bands.floor_velocity_db,
+            floor_velocity_db_re_5e8: tvl_solver::levels::velocity_levels(&t.bands).1,
             floor_force_db: &t.bands.floor_force_db,
         },
     }
 }
 
-fn json_model<'a>(sol: &'a ModelSolution, model: &'a Model, sweeps: &'a [SweepSolution]) -> JsonModel<'a> {
+fn json_model<'a>(
+    sol: &'a ModelSolution,
+    model: &'a Model,
+    sweeps: &'a [SweepSolution],
+    limit: Option<&'a LimitReport>,
+    excited: &'a [Excited],
+) -> JsonModel<'a> {
     JsonModel {
+        limit: limit.map(|l| json_limit(model, sol, l)),
+        excitations: excited.iter().map(|x| json_excited(sol, x)).collect(),
         sweeps: sweeps::json(model, sweeps),
         schema_version: 1,
         tracks: sol.tracks.iter().map(json_track).collect(),
@@ -330,8 +581,15 @@ fn json_model<'a>(sol: &'a ModelSolution, model: &'a Model, sweeps: &'a [SweepSo
     }
 }
 
-fn write_json(w: &mut dyn Write, sol: &ModelSolution, model: &Model, sweeps: &[SweepSolution]) -> io::Result<()> {
-    serde_json::to_writer(&mut *w, &json_model(sol, model, sweeps)).map_err(io::Error::other)?;
+fn write_json(
+    w: &mut dyn Write,
+    sol: &ModelSolution,
+    model: &Model,
+    sweeps: &[SweepSolution],
+    limit: Option<&LimitReport>,
+    excited: &[Excited],
+) -> io::Result<()> {
+    serde_json::to_writer(&mut *w, &json_model(sol, model, sweeps, limit, excited)).map_err(io::Error::other)?;
     writeln!(w)
 }
 
@@ -388,9 +646,10 @@ fn write_csv_bands(w: &mut dyn Write, sol: &ModelSolution) -> io::Result<()> {
             writeln!(w)?;
         }
         writeln!(w, "# track {}: third-octave band levels", t.name)?;
-        writeln!(w, "nominal_hz,floor_velocity_db,floor_force_db")?;
+        writeln!(w, "nominal_hz,floor_velocity_db,floor_velocity_db_re_5e8,floor_force_db")?;
+        let (_, din) = tvl_solver::levels::velocity_levels(&t.bands);
         for (i, nom) in t.bands.layout.nominal_hz.iter().enumerate() {
-            writeln!(w, "{nom},{},{}", t.bands.floor_velocity_db[i], t.bands.floor_force_db[i])?;
+            writeln!(w, "{nom},{},{},{}", t.bands.floor_velocity_db[i], din[i], t.bands.floor_force_db[i])?;
         }
     }
     for c in &sol.comparisons {

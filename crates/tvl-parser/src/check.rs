@@ -11,6 +11,8 @@ use crate::registry::{KindSchema, NeedsSpread, Origin, ParamSchema, ParamType, R
 use crate::syntax::{self, Ident, Item, Opt, Quantity, RangeAst, Stmt, StmtKind, SyntaxTree, TrackBlock, Value};
 use crate::units::{self, Dimension};
 
+mod levels;
+
 /// The largest frequency grid accepted, in points (SPEC leaves the limit to us;
 /// docs/language.md states it). Larger requests are a `tvl::frequency` error,
 /// not an out-of-memory kill.
@@ -142,6 +144,8 @@ fn lower(tree: &SyntaxTree, registry: &Registry, cx: &mut Cx) -> Option<ir::Mode
     let mut bands: Option<(Bands, Span)> = None;
     let mut track_blocks: Vec<&TrackBlock> = Vec::new();
     let mut compares: Vec<&Stmt> = Vec::new();
+    // `transfer` and `limit` statements, lowered in `levels`.
+    let mut level_stmts: Vec<&Stmt> = Vec::new();
     let mut first_stmt = true;
     for item in &tree.items {
         match item {
@@ -178,6 +182,7 @@ fn lower(tree: &SyntaxTree, registry: &Registry, cx: &mut Cx) -> Option<ir::Mode
                 }
                 StmtKind::Plugin { .. } => {}
                 StmtKind::Compare { .. } => compares.push(s),
+                StmtKind::Transfer { .. } | StmtKind::Limit { .. } => level_stmts.push(s),
                 other => cx.push(outside_track(other, s.span)),
             },
         }
@@ -280,7 +285,11 @@ fn lower(tree: &SyntaxTree, registry: &Registry, cx: &mut Cx) -> Option<ir::Mode
             }
         }
     }
-    ok.then_some(ir::Model { tracks, comparisons, sweeps })
+    let (transfers, limit) = levels::lower_levels(&level_stmts, &tree.broken_transfers, ok.then_some(&tracks[..]), cx);
+    let excitations = levels::lower_excitations(&track_blocks, registry, ok.then_some(&tracks[..]), cx);
+    let costs = levels::lower_costs(&track_blocks, ok.then_some(&tracks[..]), cx);
+    let choices = levels::lower_choices(&track_blocks, registry, ok.then_some(&tracks[..]), cx);
+    ok.then_some(ir::Model { tracks, comparisons, sweeps, transfers, limit, excitations, costs, choices })
 }
 
 fn placeholder_track() -> ir::Track {
@@ -317,11 +326,18 @@ fn outside_track(kind: &StmtKind, span: Span) -> Diagnostic {
         StmtKind::Spread { .. } => "`spread`".into(),
         StmtKind::Load { .. } => "`load`".into(),
         StmtKind::Sweep { .. } => "`sweep`".into(),
+        StmtKind::Spectrum { .. } => "`spectrum`".into(),
+        StmtKind::Roughness { .. } => "`roughness`".into(),
+        StmtKind::Cost { .. } => "`cost`".into(),
+        StmtKind::Choose { .. } => "`choose`".into(),
         _ => "this statement".into(),
     };
     Diagnostic::new(Code::Structure, span, format!("{what} stands outside a track"))
         .with_label("outside any track")
-        .with_help("put components, `spread`, `load` and `sweep` inside a block `track NAME { … }`")
+        .with_help(
+            "put components, `spread`, `load`, `sweep`, `spectrum`, `roughness`, `cost` and `choose` inside a block \
+             `track NAME { … }`",
+        )
 }
 
 fn list(mut items: Vec<&str>) -> String {
@@ -1186,8 +1202,14 @@ fn lower_track(
                     Some(a) => (a.sqrt(), a.sqrt()),
                     None => (v.get(schema, "length").unwrap_or(1.0), v.get(schema, "width").unwrap_or(1.0)),
                 };
+                let shape = if v.get(schema, "shape").unwrap_or(0.0) as usize == 1 {
+                    ir::SpreadShape::Cone
+                } else {
+                    ir::SpreadShape::Prism
+                };
                 let src = cx.source(s.span);
-                spread = Some(ir::Spread { angle, length, width, before_component: components.len(), source: src });
+                spread =
+                    Some(ir::Spread { angle, length, width, before_component: components.len(), shape, source: src });
             }
             StmtKind::Component { kind, name, params } => {
                 let Some(schema) = registry.get(&kind.text) else {
@@ -1279,6 +1301,11 @@ fn lower_track(
             }
             StmtKind::Load { .. } => load_stmts.push(s),
             StmtKind::Sweep { .. } => sweep_stmts.push(s),
+            // Lowered with the tracks' levels, in `levels`.
+            StmtKind::Spectrum { .. }
+            | StmtKind::Roughness { .. }
+            | StmtKind::Cost { .. }
+            | StmtKind::Choose { .. } => {}
             StmtKind::Compare { .. } => {
                 cx.push(
                     Diagnostic::new(Code::Structure, s.span, "`compare` stands inside a track")
@@ -1287,7 +1314,7 @@ fn lower_track(
                 );
                 ok = false;
             }
-            StmtKind::Plugin { .. } | StmtKind::Version { .. } => {
+            StmtKind::Plugin { .. } | StmtKind::Version { .. } | StmtKind::Transfer { .. } | StmtKind::Limit { .. } => {
                 cx.push(
                     Diagnostic::new(
                         Code::Structure,
@@ -1836,7 +1863,56 @@ fn build_kind(schema: &KindSchema, v: &Values, cx: &mut Cx, at: Span) -> Option<
         "rock" => {
             let rho = g("rho")?;
             let cp = if given("E") { (g("E")? / rho).sqrt() } else { g("cp")? };
-            let coupling = if g("coupling").unwrap_or(0.0) as usize == 1 { Coupling::Dashpot } else { Coupling::Rigid };
+            let choice = g("coupling").unwrap_or(0.0) as usize;
+            let cone_param = ["nu", "cs"].into_iter().find(|p| given(p));
+            let span_of = |p: &str| schema.param_index(p).and_then(|i| v.given[i]).unwrap_or(at);
+            if choice != 2 {
+                if let Some(p) = cone_param {
+                    cx.push(
+                        Diagnostic::new(
+                            Code::ConflictingParams,
+                            span_of(p),
+                            format!("`{p}` is a parameter of the cone coupling only"),
+                        )
+                        .with_label(format!("`{p}` without `coupling=cone`"))
+                        .with_help("add `coupling=cone` (Wolf's cone model of the floor), or remove it"),
+                    );
+                    return None;
+                }
+            }
+            let coupling = match choice {
+                1 => Coupling::Dashpot,
+                2 => {
+                    let nu = if given("cs") {
+                        let r2 = (cp / g("cs")?).powi(2);
+                        let nu = (r2 - 2.0) / (2.0 * (r2 - 1.0));
+                        if !(0.0..0.5).contains(&nu) {
+                            cx.push(
+                                Diagnostic::new(
+                                    Code::Range,
+                                    span_of("cs"),
+                                    "`cs` must be below cp/√2 (Poisson's ratio in [0, 0.5))",
+                                )
+                                .with_label(format!("cp/cs = {:.4} gives ν = {nu:.4}", r2.sqrt()))
+                                .with_help("a solid has cp/cs ≥ √2; check the two wave speeds, or give `nu`"),
+                            );
+                            return None;
+                        }
+                        nu
+                    } else if given("nu") {
+                        g("nu")?
+                    } else {
+                        cx.push(
+                            Diagnostic::new(Code::MissingParam, at, "`coupling=cone` needs Poisson's ratio")
+                                .with_label("neither `nu` nor `cs`")
+                                .with_help("give `nu=0.25` (Poisson's ratio) or `cs=…` (the shear wave speed)"),
+                        );
+                        return None;
+                    };
+                    Coupling::Cone { nu }
+                }
+                _ => Coupling::Rigid,
+            };
             ComponentKind::Rock { rho, cp, coupling }
         }
         other => unreachable!("built-in kind `{other}` without IR mapping"),

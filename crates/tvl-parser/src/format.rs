@@ -359,19 +359,19 @@ impl<'s> Formatter<'s> {
             StmtKind::Version { number } => vec!["tvl".into(), number.text.clone()],
             StmtKind::Frequency { range, options } => {
                 let mut v = vec!["frequency".into(), range_text(range)];
-                v.extend(ordered(options, Some(reg.frequency_schema()), Some(&range.to)));
+                v.extend(ordered(options, Some(reg.frequency_schema())));
                 v
             }
             StmtKind::Bands { kind, range } => vec!["bands".into(), kind.text.clone(), range_text(range)],
             StmtKind::Plugin { path } => vec!["plugin".into(), format!("\"{}\"", path.text)],
             StmtKind::Spread { options } => {
                 let mut v = vec!["spread".into()];
-                v.extend(ordered(options, Some(reg.spread_schema()), None));
+                v.extend(ordered(options, Some(reg.spread_schema())));
                 v
             }
             StmtKind::Load { target, amplitude, options } => {
                 let mut v = vec!["load".into(), target.text.clone(), quantity_text(amplitude)];
-                v.extend(ordered(options, Some(reg.load_schema()), Some(amplitude)));
+                v.extend(ordered(options, Some(reg.load_schema())));
                 v
             }
             StmtKind::Compare { tracks, reference } => {
@@ -383,12 +383,43 @@ impl<'s> Formatter<'s> {
             }
             StmtKind::Sweep { component, param, range, options } => {
                 let mut v = vec!["sweep".into(), format!("{}.{}", component.text, param.text), range_text(range)];
-                v.extend(ordered(options, None, None));
+                v.extend(ordered(options, None));
                 v
             }
             StmtKind::Component { kind, name, params } => {
                 let mut v = vec![kind.text.clone(), name.text.clone()];
-                v.extend(ordered(params, reg.get(&kind.text), None));
+                v.extend(ordered(params, reg.get(&kind.text)));
+                v
+            }
+            StmtKind::Transfer { name, values, options } => {
+                let mut v = vec!["transfer".into(), name.text.clone()];
+                v.extend(ordered(options, None));
+                v.extend(values.iter().map(|b| format!("{}={}", quantity_text(&b.band), quantity_text(&b.value))));
+                v
+            }
+            StmtKind::Spectrum { target, values, options } | StmtKind::Roughness { target, values, options } => {
+                let kw = if matches!(s.kind, StmtKind::Spectrum { .. }) { "spectrum" } else { "roughness" };
+                let mut v = vec![kw.to_string(), target.text.clone()];
+                v.extend(ordered(options, None));
+                v.extend(values.iter().map(|b| format!("{}={}", quantity_text(&b.band), quantity_text(&b.value))));
+                v
+            }
+            StmtKind::Choose { component, param, values } => {
+                let mut v = vec!["choose".into(), format!("{}.{}", component.text, param.text)];
+                v.extend(values.iter().map(|x| match x {
+                    Value::Quantity(q) => quantity_text(q),
+                    Value::Name(i) | Value::Str(i) => i.text.clone(),
+                }));
+                v
+            }
+            StmtKind::Cost { target, options } => {
+                let mut v = vec!["cost".into(), target.text.clone()];
+                v.extend(ordered(options, Some(&crate::registry::cost_schema())));
+                v
+            }
+            StmtKind::Limit { level, options } => {
+                let mut v = vec!["limit".into(), quantity_text(level)];
+                v.extend(ordered(options, None));
                 v
             }
         }
@@ -440,9 +471,12 @@ enum Class {
 
 fn class_of(s: &Stmt) -> Class {
     match s.kind {
-        StmtKind::Version { .. } | StmtKind::Frequency { .. } | StmtKind::Bands { .. } | StmtKind::Plugin { .. } => {
-            Class::Header
-        }
+        StmtKind::Version { .. }
+        | StmtKind::Frequency { .. }
+        | StmtKind::Bands { .. }
+        | StmtKind::Plugin { .. }
+        | StmtKind::Transfer { .. }
+        | StmtKind::Limit { .. } => Class::Header,
         StmtKind::Compare { .. } => Class::Compare,
         _ => Class::Other,
     }
@@ -526,27 +560,21 @@ fn opt_text(o: &Opt) -> String {
 /// Options in schema order; unknown ones after, in their original order. A
 /// bare unit set apart from a bare number (`mass=150 kg`, `load a 1 kN`) stays
 /// right after it, so the check still reads it as the misplaced unit it is.
-/// `lead` is the quantity just before the options (a load's amplitude, the
-/// upper bound of a frequency range), if any.
-fn ordered(opts: &[Opt], schema: Option<&KindSchema>, lead: Option<&Quantity>) -> Vec<String> {
+fn ordered(opts: &[Opt], schema: Option<&KindSchema>) -> Vec<String> {
     let rank = |o: &Opt| schema.and_then(|s| s.param_index(&o.key.text));
-    let unitless = |q: Option<&Quantity>| q.is_some_and(|q| q.unit.is_none());
     // Groups of (sort key, options): a stray unit joins the option before it.
     let mut groups: Vec<((usize, usize), Vec<&Opt>)> = Vec::new();
-    let mut before = lead;
     for (i, o) in opts.iter().enumerate() {
-        let stray_unit =
-            o.value.is_none() && rank(o).is_none() && unitless(before) && units::parse_unit(&o.key.text).is_ok();
+        // Any bare word that reads as a unit stays glued to the option before
+        // it, whether or not that option's number has a unit: moving it next to
+        // another (unit-less) number would change what `tvl check` says of it.
+        let stray_unit = o.value.is_none() && rank(o).is_none() && units::parse_unit(&o.key.text).is_ok();
         match groups.last_mut() {
             Some((_, g)) if stray_unit => g.push(o),
             // Right after the lead: it stays first.
             None if stray_unit => groups.push(((0, i), vec![o])),
             _ => groups.push(((rank(o).map_or(usize::MAX, |r| r + 1), i), vec![o])),
         }
-        before = match &o.value {
-            Some(Value::Quantity(q)) => Some(q),
-            _ => None,
-        };
     }
     groups.sort_by_key(|(k, _)| *k);
     // One cell per group: a table keeps a stray unit next to its number.

@@ -20,6 +20,151 @@ pub struct Model {
     pub comparisons: Vec<Comparison>,
     /// The `sweep` grids, one per track that has `sweep` statements.
     pub sweeps: Vec<Sweep>,
+    /// The `transfer` statements: floor velocity level → room sound level.
+    pub transfers: Vec<Transfer>,
+    /// The `limit` statement, if any: every track is assessed against it.
+    pub limit: Option<Limit>,
+    /// The `spectrum` and `roughness` statements, at most one per track.
+    pub excitations: Vec<Excitation>,
+    /// The `cost` statements of every track.
+    pub costs: Vec<Cost>,
+    /// The `choose` statements of every track: the design space of `tvl optimize`.
+    pub choices: Vec<Choice>,
+}
+
+/// `choose COMPONENT.PARAM V1 V2 …`: alternative values of one parameter. The
+/// track as written is one design; `tvl optimize` rewrites the statement's
+/// parameter to each value (as written, so every variant is checked like a
+/// written file).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Choice {
+    /// Index of the track in [`Model::tracks`].
+    pub track: usize,
+    /// `COMPONENT.PARAM`.
+    pub parameter: String,
+    /// The values as written (`0.8m`), and in SI.
+    pub values_text: Vec<String>,
+    pub values: Vec<f64>,
+    /// The `key=value` option to replace in the component statement, or (when
+    /// the parameter is not written there) the empty place at the statement's
+    /// end where `key=value` is added.
+    pub target: SourceId,
+    /// Whether `target` is an existing option (replace) or an insertion point.
+    pub replace: bool,
+    /// The `choose` statement itself (removed from every variant).
+    pub source: SourceId,
+}
+
+/// `cost COMPONENT per_m=…` or `per_m3=… width=…`: what a component costs per
+/// metre of track, in the file's currency.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cost {
+    /// Index of the track in [`Model::tracks`].
+    pub track: usize,
+    /// Index of the component in the track.
+    pub component: usize,
+    /// Cost per metre of track (per_m, or per_m3 × thickness × width).
+    pub per_metre: f64,
+    pub source: SourceId,
+}
+
+impl Model {
+    /// The cost per metre of track `t`: the sum of its `cost` statements, or
+    /// `None` when it has none.
+    pub fn track_cost(&self, t: usize) -> Option<f64> {
+        let mut costs = self.costs.iter().filter(|c| c.track == t).peekable();
+        costs.peek()?;
+        Some(costs.map(|c| c.per_metre).sum())
+    }
+}
+
+/// What drives a track's level predictions instead of its loads as given.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Excitation {
+    /// Index of the track in [`Model::tracks`].
+    pub track: usize,
+    /// Index of the track's one load, at the node the excitation acts on.
+    pub load: usize,
+    pub kind: ExcitationKind,
+    pub source: SourceId,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum ExcitationKind {
+    /// `spectrum NAME 20Hz=1.2kN …`: the RMS dynamic force per band, N
+    /// (band number, force), ascending.
+    Force(Vec<(i32, f64)>),
+    /// `roughness NAME wheel_mass=… contact=… 20Hz=10dB …`: the combined
+    /// wheel/rail roughness per band as an RMS amplitude in metres, turned into
+    /// a contact force by the moving-irregularity model.
+    Roughness {
+        bands: Vec<(i32, f64)>,
+        /// Unsprung wheel mass, kg: α_wheel = −1/(m ω²).
+        wheel_mass: f64,
+        /// Contact (Hertz) stiffness k_H, N/m: α_contact = 1/k_H.
+        contact: f64,
+    },
+}
+
+impl ExcitationKind {
+    pub fn bands(&self) -> &[(i32, f64)] {
+        match self {
+            ExcitationKind::Force(b) | ExcitationKind::Roughness { bands: b, .. } => b,
+        }
+    }
+    /// The value in band `n`.
+    pub fn at(&self, n: i32) -> Option<f64> {
+        self.bands().iter().find(|(b, _)| *b == n).map(|(_, v)| *v)
+    }
+}
+
+/// How a transfer's values were obtained, as the file says (reported with
+/// every assessment).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum TransferMethod {
+    /// Measured on site (floor to room), e.g. by simultaneous recordings.
+    Measured,
+    /// From an empirical or simplified prediction model.
+    Empirical,
+}
+
+impl TransferMethod {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            TransferMethod::Measured => "measured",
+            TransferMethod::Empirical => "empirical",
+        }
+    }
+}
+
+/// `transfer NAME method=… 20Hz=…dB …`: per third-octave band, the room sound
+/// pressure level (dB re 20 µPa) minus the tunnel-floor velocity level (dB re
+/// 1e-9 m/s): L_p = L_v + transfer.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Transfer {
+    pub name: String,
+    pub method: TransferMethod,
+    /// (band number n, centre 10^(n/10) Hz; dB), ascending in n.
+    pub bands: Vec<(i32, f64)>,
+    pub source: SourceId,
+}
+
+impl Transfer {
+    /// The transfer in band `n`, dB.
+    pub fn at(&self, n: i32) -> Option<f64> {
+        self.bands.iter().find(|(b, _)| *b == n).map(|(_, v)| *v)
+    }
+}
+
+/// `limit LEVEL transfer=NAME`: the A-weighted room level every track must not
+/// exceed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limit {
+    /// The limit, dB(A) re 20 µPa.
+    pub level_dba: f64,
+    /// Index in [`Model::transfers`].
+    pub transfer: usize,
+    pub source: SourceId,
 }
 
 /// The `sweep COMPONENT.PARAM FROM..TO steps=N [log]` statements of one track,
@@ -80,14 +225,42 @@ pub struct Spread {
     /// The statement stands just before `components[before_component]`: depth 0
     /// is the node that is current there (the top node of that component).
     pub before_component: usize,
+    /// `shape=prism` (the paper's, default) or `shape=cone`.
+    pub shape: SpreadShape,
     pub source: SourceId,
 }
 
+/// How the loaded area grows with depth.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum SpreadShape {
+    /// A(z) = (L + 2 z tanθ)(B + 2 z tanθ), the paper's; each layer slice is a
+    /// prism with the area at its mid-depth.
+    #[default]
+    Prism,
+    /// The equivalent circle r₀ = √(L·B/π) growing as r(z) = r₀ + z tanθ,
+    /// A(z) = π r(z)²; each layer slice is an exact frustum of a cone.
+    Cone,
+}
+
 impl Spread {
-    /// A(z) = (L + 2 z tanθ)(B + 2 z tanθ), SPEC §2.3.
+    /// The area at `depth`: A(z) = (L + 2 z tanθ)(B + 2 z tanθ) for a prism
+    /// (SPEC §2.3), π (r₀ + z tanθ)² for a cone.
     pub fn area_at(&self, depth: f64) -> f64 {
-        let g = 2.0 * depth * self.angle.tan();
-        (self.length + g) * (self.width + g)
+        match self.shape {
+            SpreadShape::Prism => {
+                let g = 2.0 * depth * self.angle.tan();
+                (self.length + g) * (self.width + g)
+            }
+            SpreadShape::Cone => {
+                let r = self.radius_at(depth);
+                std::f64::consts::PI * r * r
+            }
+        }
+    }
+
+    /// For a cone: the radius r(z) = r₀ + z tanθ, r₀ = √(L·B/π).
+    pub fn radius_at(&self, depth: f64) -> f64 {
+        (self.length * self.width / std::f64::consts::PI).sqrt() + depth * self.angle.tan()
     }
 }
 
@@ -119,12 +292,16 @@ pub enum MatMass {
     Total(f64),
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Coupling {
     /// The paper's partition: U_N = 0, then v = F / (ρ C A) (eq. 6–7).
     Rigid,
     /// iωρCA added to K_NN and all N+1 nodes solved (SPEC §2.4).
     Dashpot,
+    /// Wolf's cone model of a disk of the footprint's area on a half-space with
+    /// Poisson's ratio `nu` (the rock's `cp` is its P-wave speed): S(ω) = K +
+    /// iωC − ω²ΔM added to K_NN, all N+1 nodes solved.
+    Cone { nu: f64 },
 }
 
 /// The built-in kinds of SPEC §1.4, plus plugin kinds. Damping is always the

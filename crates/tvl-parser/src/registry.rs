@@ -334,12 +334,17 @@ impl Registry {
                 ParamSchema::q("E", D::PRESSURE, "Young's modulus of the rock: cp = √(E/ρ)").positive(),
                 ParamSchema::new(
                     "coupling",
-                    ParamType::Choice(vec!["rigid".into(), "dashpot".into()]),
-                    "how the chain meets the rock: `rigid` (the paper's, U_N = 0) or `dashpot` (iωρCA at node N)",
+                    ParamType::Choice(vec!["rigid".into(), "dashpot".into(), "cone".into()]),
+                    "how the chain meets the rock: `rigid` (the paper's, U_N = 0), `dashpot` (iωρCA at node N) or `cone` (Wolf's cone model of the footprint on a half-space)",
                 )
                 .default(0.0),
+                ParamSchema::q("nu", D::RATIO, "Poisson's ratio of the rock, with `coupling=cone`")
+                    .non_negative()
+                    .max(Bound::excl(0.5)),
+                ParamSchema::q("cs", D::VELOCITY, "shear wave speed of the rock, with `coupling=cone` (ν from cp/cs)")
+                    .positive(),
             ],
-            alternatives: vec![alt(&[&["cp"], &["E"]], true)],
+            alternatives: vec![alt(&[&["cp"], &["E"]], true), alt(&[&["nu"], &["cs"]], false)],
             has_thickness: false,
             needs_spread: NeedsSpread::Never,
             origin: Origin::Builtin,
@@ -358,6 +363,12 @@ impl Registry {
                     .positive(),
                 ParamSchema::q("width", D::LENGTH, "footprint width B at the top (e.g. the sleeper width)").positive(),
                 ParamSchema::q("area", D::AREA, "footprint area at the top, a square of that area").positive(),
+                ParamSchema::new(
+                    "shape",
+                    ParamType::Choice(vec!["prism".into(), "cone".into()]),
+                    "`prism` (the paper's rectangle, default) or `cone` (the equivalent circle, exact frustum layers)",
+                )
+                .default(0.0),
             ],
             alternatives: vec![alt(&[&["length", "width"], &["area"]], true)],
             has_thickness: false,
@@ -430,6 +441,66 @@ impl Registry {
         }
         self.kinds.insert(kind.name.clone(), kind);
         Ok(())
+    }
+}
+
+/// The schema of the `transfer NAME …` statement's `key=value` options (its
+/// `BAND=LEVEL` values are checked apart).
+pub fn transfer_schema() -> KindSchema {
+    let words = vec!["measured".to_string(), "empirical".to_string()];
+    KindSchema {
+        name: "transfer".into(),
+        doc: "per-band transfer from floor velocity level to room sound pressure level".into(),
+        reference: None,
+        params: vec![ParamSchema::new(
+            "method",
+            ParamType::Choice(words),
+            "how the transfer was obtained: measured on site or from an empirical model",
+        )],
+        alternatives: vec![],
+        has_thickness: false,
+        needs_spread: NeedsSpread::Never,
+        origin: Origin::Builtin,
+    }
+}
+
+/// The schema of the `cost COMPONENT …` statement: a price per metre of track,
+/// or per cubic metre with the component's cross-section width.
+pub fn cost_schema() -> KindSchema {
+    KindSchema {
+        name: "cost".into(),
+        doc: "what a component costs per metre of track".into(),
+        reference: None,
+        params: vec![
+            ParamSchema::q("per_m", Dimension::NONE, "cost per metre of track (a plain number in the file's currency)")
+                .non_negative(),
+            ParamSchema::q("per_m3", Dimension::NONE, "cost per cubic metre (a plain number in the file's currency)")
+                .non_negative(),
+            ParamSchema::q("width", Dimension::LENGTH, "cross-section width: volume per metre = thickness × width")
+                .positive(),
+        ],
+        alternatives: vec![alt(&[&["per_m"], &["per_m3", "width"]], true)],
+        has_thickness: false,
+        needs_spread: NeedsSpread::Never,
+        origin: Origin::Builtin,
+    }
+}
+
+/// The schema of the `roughness COMPONENT …` statement's options.
+pub fn roughness_schema() -> KindSchema {
+    KindSchema {
+        name: "roughness".into(),
+        doc: "combined wheel/rail roughness turned into a contact force (moving irregularity)".into(),
+        reference: None,
+        params: vec![
+            ParamSchema::q("wheel_mass", Dimension::MASS, "unsprung wheel mass: α_wheel = −1/(m ω²)").positive(),
+            ParamSchema::q("contact", Dimension::STIFFNESS, "wheel/rail contact stiffness k_H: α_contact = 1/k_H")
+                .positive(),
+        ],
+        alternatives: vec![],
+        has_thickness: false,
+        needs_spread: NeedsSpread::Never,
+        origin: Origin::Builtin,
     }
 }
 

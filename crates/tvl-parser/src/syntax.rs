@@ -74,6 +74,20 @@ pub enum StmtKind {
     Compare { tracks: Vec<Ident>, reference: Ident },
     Sweep { component: Ident, param: Ident, range: RangeAst, options: Vec<Opt> },
     Component { kind: Ident, name: Ident, params: Vec<Opt> },
+    Transfer { name: Ident, values: Vec<BandValue>, options: Vec<Opt> },
+    Limit { level: Quantity, options: Vec<Opt> },
+    Spectrum { target: Ident, values: Vec<BandValue>, options: Vec<Opt> },
+    Roughness { target: Ident, values: Vec<BandValue>, options: Vec<Opt> },
+    Cost { target: Ident, options: Vec<Opt> },
+    Choose { component: Ident, param: Ident, values: Vec<Value> },
+}
+
+/// `20Hz=-5dB`: a value for the third-octave band of that nominal centre.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct BandValue {
+    pub band: Quantity,
+    pub value: Quantity,
+    pub span: Span,
 }
 
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -121,6 +135,9 @@ pub struct Comment {
 pub struct SyntaxTree {
     pub items: Vec<Item>,
     pub comments: Vec<Comment>,
+    /// The names broken top-level `transfer` lines seem to give, so that a
+    /// `limit` naming one is not also an unknown name.
+    pub broken_transfers: Vec<String>,
 }
 
 /// One logical line: `start..end` in the source, without its final newline.
@@ -194,8 +211,24 @@ fn in_comment_at(bytes: &[u8], from: usize, pos: usize) -> bool {
 }
 
 /// The statement keywords, which choose the rule a line is parsed with.
-pub const KEYWORDS: [&str; 10] =
-    ["tvl", "frequency", "bands", "plugin", "track", "spread", "load", "compare", "sweep", "against"];
+pub const KEYWORDS: [&str; 16] = [
+    "tvl",
+    "frequency",
+    "bands",
+    "plugin",
+    "track",
+    "spread",
+    "load",
+    "compare",
+    "sweep",
+    "against",
+    "transfer",
+    "limit",
+    "spectrum",
+    "roughness",
+    "cost",
+    "choose",
+];
 
 /// Parse a whole file.
 pub fn parse(source: &str) -> (SyntaxTree, Vec<Diagnostic>) {
@@ -228,6 +261,12 @@ pub fn parse(source: &str) -> (SyntaxTree, Vec<Diagnostic>) {
             "load" => Rule::load_line,
             "compare" => Rule::compare_line,
             "sweep" => Rule::sweep_line,
+            "transfer" => Rule::transfer_line,
+            "limit" => Rule::limit_line,
+            "spectrum" => Rule::spectrum_line,
+            "roughness" => Rule::roughness_line,
+            "cost" => Rule::cost_line,
+            "choose" => Rule::choose_line,
             _ => Rule::component_line,
         };
         match LineParser::parse(rule, text) {
@@ -279,7 +318,7 @@ pub fn parse(source: &str) -> (SyntaxTree, Vec<Diagnostic>) {
                         events.push(Event::Close(Span::new(at, at + 1)));
                     }
                 } else {
-                    let name = (rule == Rule::component_line)
+                    let name = matches!(rule, Rule::component_line | Rule::transfer_line)
                         .then(|| text.split_whitespace().nth(1))
                         .flatten()
                         .map(|w| w.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).next().unwrap_or(""))
@@ -294,6 +333,7 @@ pub fn parse(source: &str) -> (SyntaxTree, Vec<Diagnostic>) {
     // Assemble blocks with an explicit stack.
     let mut top: Vec<Item> = Vec::new();
     let mut stack: Vec<TrackBlock> = Vec::new();
+    let mut broken_transfers: Vec<String> = Vec::new();
     for ev in events {
         match ev {
             Event::Stmt(s) => match stack.last_mut() {
@@ -315,6 +355,8 @@ pub fn parse(source: &str) -> (SyntaxTree, Vec<Diagnostic>) {
                 if let Some(block) = stack.last_mut() {
                     block.broken.push(span);
                     block.broken_names.extend(name);
+                } else if source[span.start..span.end].trim_start().starts_with("transfer") {
+                    broken_transfers.extend(name);
                 }
             }
             Event::Close(span) => match stack.pop() {
@@ -347,7 +389,7 @@ pub fn parse(source: &str) -> (SyntaxTree, Vec<Diagnostic>) {
             None => top.push(Item::Track(block)),
         }
     }
-    (SyntaxTree { items: top, comments }, diags)
+    (SyntaxTree { items: top, comments, broken_transfers }, diags)
 }
 
 /// The names a statement gives or refers to, with what each names.
@@ -356,6 +398,10 @@ fn names_in(stmt: &Stmt) -> Vec<(&Ident, &'static str)> {
         StmtKind::Component { name, .. } => vec![(name, "a component")],
         StmtKind::Load { target, .. } => vec![(target, "a component")],
         StmtKind::Sweep { component, .. } => vec![(component, "a component")],
+        StmtKind::Spectrum { target, .. } | StmtKind::Roughness { target, .. } | StmtKind::Cost { target, .. } => {
+            vec![(target, "a component")]
+        }
+        StmtKind::Choose { component, .. } => vec![(component, "a component")],
         StmtKind::Compare { tracks, reference } => {
             tracks.iter().chain(std::iter::once(reference)).map(|t| (t, "a track")).collect()
         }
@@ -454,6 +500,19 @@ fn options<'a>(it: impl Iterator<Item = Pair<'a, Rule>>, base: usize) -> Vec<Opt
     it.filter(|p| matches!(p.as_rule(), Rule::param | Rule::flag)).map(|p| option(p, base)).collect()
 }
 
+fn band_values(inner: &[Pair<Rule>], base: usize) -> Vec<BandValue> {
+    inner
+        .iter()
+        .filter(|p| p.as_rule() == Rule::band_value)
+        .map(|p| {
+            let mut qs = p.clone().into_inner().filter(|q| q.as_rule() == Rule::quantity).map(|q| quantity(q, base));
+            let band = qs.next().expect("grammar: a band value has a band");
+            let value = qs.next().expect("grammar: a band value has a value");
+            BandValue { band, value, span: span_of(p, base) }
+        })
+        .collect()
+}
+
 fn build_stmt(p: Pair<Rule>, base: usize) -> Stmt {
     let span = span_of(&p, base);
     let rule = p.as_rule();
@@ -492,6 +551,36 @@ fn build_stmt(p: Pair<Rule>, base: usize) -> Stmt {
             range: range(find(Rule::range).expect("grammar"), base),
             options: options(inner.iter().cloned(), base),
         },
+        Rule::transfer => StmtKind::Transfer {
+            name: idents[0].clone(),
+            values: band_values(&inner, base),
+            options: options(inner.iter().cloned(), base),
+        },
+        Rule::spectrum => StmtKind::Spectrum {
+            target: idents[0].clone(),
+            values: band_values(&inner, base),
+            options: options(inner.iter().cloned(), base),
+        },
+        Rule::roughness => StmtKind::Roughness {
+            target: idents[0].clone(),
+            values: band_values(&inner, base),
+            options: options(inner.iter().cloned(), base),
+        },
+        Rule::cost => StmtKind::Cost { target: idents[0].clone(), options: options(inner.iter().cloned(), base) },
+        Rule::choose => StmtKind::Choose {
+            component: idents[0].clone(),
+            param: idents[1].clone(),
+            values: inner
+                .iter()
+                .filter(|q| matches!(q.as_rule(), Rule::quantity | Rule::ident))
+                .skip(2)
+                .map(|q| value(q.clone(), base))
+                .collect(),
+        },
+        Rule::limit => StmtKind::Limit {
+            level: quantity(find(Rule::quantity).expect("grammar"), base),
+            options: options(inner.iter().cloned(), base),
+        },
         _ => StmtKind::Component {
             kind: idents[0].clone(),
             name: idents[1].clone(),
@@ -521,6 +610,7 @@ fn describe_rule(r: Rule) -> Option<&'static str> {
         Rule::EOI => "the end of the statement",
         Rule::kw_tvl => "`tvl`",
         Rule::kw_track => "`track`",
+        Rule::band_value => "a band value `BAND=LEVEL` (e.g. `20Hz=-40dB`)",
         _ => return None,
     })
 }
@@ -691,6 +781,14 @@ fn syntax_help(
         Rule::load_line => "write `load COMPONENT AMPLITUDE [phase=…]`, e.g. `load axle 1kN`",
         Rule::compare_line => "write `compare TRACK… against REFERENCE`",
         Rule::sweep_line => "write `sweep COMPONENT.PARAM FROM..TO steps=N [log]`",
+        Rule::transfer_line => "write `transfer NAME method=empirical 20Hz=-40dB 25Hz=-39dB …` (one BAND=LEVEL per band)",
+        Rule::limit_line => "write `limit 32dBA transfer=NAME`",
+        Rule::cost_line => "write `cost COMPONENT per_m=450` or `cost COMPONENT per_m3=35 width=4.5m`",
+        Rule::choose_line => "write `choose COMPONENT.PARAM VALUE VALUE …`, e.g. `choose fill.thickness 0.8m 1.2m 1.6m`",
+        Rule::spectrum_line => "write `spectrum COMPONENT 20Hz=1.2kN 25Hz=1.1kN …` (one BAND=FORCE per band)",
+        Rule::roughness_line => {
+            "write `roughness COMPONENT wheel_mass=600kg contact=1.4GN/m 20Hz=10dB …` (dB re 1 µm per band)"
+        }
         _ => "a component is written `KIND NAME key=value …`, e.g. `layer ballast thickness=0.3m rho=2100kg/m3 E=200MPa damp=15%`",
     };
     let is_name = |w: &str| {

@@ -199,6 +199,57 @@ pub(crate) fn x_cot_csc_series_kernel<T: Arith>(x: T) -> (T, T) {
     (xcot, xcsc)
 }
 
+/// The geometry of a frustum slice of a cone: the areas A₁ = π r₁², A₂ = π r₂²
+/// at its top and bottom, and the static terms E*·π r tanθ there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frustum {
+    /// A₁, m².
+    pub top_area: f64,
+    /// A₂, m².
+    pub bottom_area: f64,
+    /// √(A₁A₂) = π r₁ r₂, m² (exactly A₁ when θ = 0).
+    pub mean_area: f64,
+    /// E*·A₁/z₁ = E*·π r₁ tanθ, N/m (z₁ the top's distance from the apex).
+    pub top_term: Complex64,
+    /// E*·A₂/z₂ = E*·π r₂ tanθ, N/m.
+    pub bottom_term: Complex64,
+}
+
+impl Frustum {
+    /// The slice of a cone of half-angle θ (tanθ = `tan`) from radius `r1` to
+    /// `r2`, of modulus E* (`e_star`).
+    pub fn new(r1: f64, r2: f64, tan: f64, e_star: Complex64) -> Frustum {
+        let pi = std::f64::consts::PI;
+        let (a1, a2) = (pi * r1 * r1, pi * r2 * r2);
+        let mean_area = if r1 == r2 { a1 } else { pi * r1 * r2 };
+        Frustum {
+            top_area: a1,
+            bottom_area: a2,
+            mean_area,
+            top_term: e_star * (pi * r1 * tan),
+            bottom_term: e_star * (pi * r2 * tan),
+        }
+    }
+}
+
+/// The exact dynamic stiffness of a frustum of the 1-D wave equation in a cone
+/// (area A(z) = π tan²θ z², z from the apex): with x = κh,
+///
+/// ```text
+/// K = (E*/h)·[[A₁ x cot x, −√(A₁A₂) x csc x], [−√(A₁A₂) x csc x, A₂ x cot x]]
+///     + diag(E*A₁/z₁, −E*A₂/z₂)
+/// ```
+///
+/// (docs/model.md derives it). It tends to the static E*π r₁ r₂/h as x → 0 and
+/// to the rod as θ → 0 (then both extra terms vanish exactly).
+#[inline]
+pub fn frustum_stiffness(rod: &Rod, f: &Frustum, omega: f64) -> DynamicStiffness {
+    let (xcot, xcsc) = x_cot_csc(omega * rod.slowness);
+    let p = rod.e_over_h * xcot;
+    let k12 = -(rod.e_over_h * xcsc) * f.mean_area;
+    [[p * f.top_area + f.top_term, k12], [k12, p * f.bottom_area - f.bottom_term]]
+}
+
 /// A component of a plugin kind, with what it is called with.
 #[derive(Clone)]
 pub struct ExternalElement {
@@ -287,6 +338,9 @@ pub enum Element {
     Mat { ki: Complex64, mass: f64 },
     /// One slice of a `layer`, with the area at its mid-depth.
     Layer { rod: Rod, area: f64 },
+    /// One slice of a `layer` under a `spread shape=cone`: the exact frustum of
+    /// the 1-D wave equation in a cone (see [`frustum_stiffness`]).
+    Frustum { rod: Rod, frustum: Frustum },
     /// A plugin kind.
     External(ExternalElement),
 }
@@ -306,6 +360,7 @@ impl Element {
                 let (k11, k12) = (*area * k11, *area * k12);
                 [[k11, k12], [k12, k11]]
             }
+            Element::Frustum { rod, frustum } => frustum_stiffness(rod, frustum, omega),
             Element::External(e) => return e.stiffness(omega),
         })
     }

@@ -14,8 +14,10 @@
 //! per frequency.
 
 pub mod bands;
+pub mod cone;
 pub mod element;
 pub mod error;
+pub mod levels;
 pub mod plan;
 pub mod solution;
 pub mod spreading;

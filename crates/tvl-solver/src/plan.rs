@@ -4,9 +4,10 @@
 //! (SPEC §2.4) without allocating.
 
 use num_complex::Complex64;
-use tvl_parser::ir::{ComponentKind, Coupling, MatMass, SourceId, Stiffness, Track};
+use tvl_parser::ir::{ComponentKind, Coupling, MatMass, SourceId, SpreadShape, Stiffness, Track};
 
-use crate::element::{damped, mat_stiffness, DynamicStiffness, Element, ExternalElement, Rod};
+use crate::cone::ConeFloor;
+use crate::element::{damped, mat_stiffness, DynamicStiffness, Element, ExternalElement, Frustum, Rod};
 use crate::error::SolveError;
 use crate::spreading::Geometry;
 use crate::tridiagonal::{self, LuWork};
@@ -110,6 +111,8 @@ pub struct Plan {
     pub(crate) mats: Vec<MatLink>,
     /// Indices into `elements` of the plugin elements.
     pub(crate) externals: Vec<usize>,
+    /// The floor of `coupling=cone`.
+    pub(crate) cone: Option<ConeFloor>,
 }
 
 impl Plan {
@@ -124,6 +127,7 @@ impl Plan {
         let mut layers = Vec::new();
         let mut mats = Vec::new();
         let mut externals = Vec::new();
+        let mut frustum_terms: Vec<(usize, Complex64)> = Vec::new();
         let mut rock = None;
         for (ci, c) in track.components.iter().enumerate() {
             let top_depth = geometry.component_depth[ci];
@@ -160,6 +164,37 @@ impl Plan {
                     let ns = (*sublayers).max(1) as usize;
                     let h = thickness / ns as f64;
                     let rod = Rod::new(h, *rho, *e, *damping);
+                    if let Some(sp) = track.spread.filter(|s| s.shape == SpreadShape::Cone) {
+                        // Exact frustums: the group's areas are the areas at the
+                        // nodes, its off-diagonal area √(A₁A₂), and the static
+                        // terms ±E*π r tanθ cancel at inner nodes, leaving one at
+                        // the top and one at the bottom (folded into diag0 below).
+                        let (tan, e_star) = (sp.angle.tan(), damped(*e, *damping));
+                        let mut slice_area = Vec::with_capacity(ns);
+                        let mut node_area = vec![0.0; ns + 1];
+                        for i in 0..ns {
+                            let r1 = sp.radius_at(z0 + i as f64 * h);
+                            let r2 = sp.radius_at(z0 + (i + 1) as f64 * h);
+                            let frustum = Frustum::new(r1, r2, tan, e_star);
+                            slice_area.push(frustum.mean_area);
+                            node_area[i] += frustum.top_area;
+                            node_area[i + 1] += frustum.bottom_area;
+                            if i == 0 {
+                                frustum_terms.push((c.node, frustum.top_term));
+                            }
+                            if i + 1 == ns {
+                                frustum_terms.push((c.node + ns, -frustum.bottom_term));
+                            }
+                            elements.push(PlacedElement {
+                                top: c.node + i,
+                                element: Element::Frustum { rod, frustum },
+                                component: ci,
+                                source: c.source,
+                            });
+                        }
+                        layers.push(LayerGroup { top: c.node, rod, slice_area, node_area });
+                        continue;
+                    }
                     let mut slice_area = Vec::with_capacity(ns);
                     for i in 0..ns {
                         let a = area_at(Some(z0 + (i as f64 + 0.5) * h)).ok_or_else(|| needs_spread(c.source))?;
@@ -230,6 +265,13 @@ impl Plan {
                 diag2[e.top + 1] += m2[1];
             }
         }
+        for &(node, term) in &frustum_terms {
+            diag0[node] += term;
+        }
+        let cone = match coupling {
+            Coupling::Cone { nu } => Some(ConeFloor::new(rho_t, cp_t, nu, footprint)),
+            _ => None,
+        };
 
         Ok(Plan {
             track: name(),
@@ -249,6 +291,7 @@ impl Plan {
             layers,
             mats,
             externals,
+            cone,
         })
     }
 
@@ -320,7 +363,7 @@ impl Plan {
     fn unknowns(&self) -> usize {
         match self.coupling {
             Coupling::Rigid => self.len() - 1,
-            Coupling::Dashpot => self.len(),
+            Coupling::Dashpot | Coupling::Cone { .. } => self.len(),
         }
     }
 
@@ -354,6 +397,11 @@ impl Plan {
                 work.x.copy_from_slice(&self.loads);
                 tridiagonal::solve(&work.diag, &work.off, &mut work.x, &mut work.lu).map_err(|_| singular())?;
                 self.dashpot_floor(omega, work.x[n - 1])
+            }
+            Coupling::Cone { .. } => {
+                work.x.copy_from_slice(&self.loads);
+                tridiagonal::solve(&work.diag, &work.off, &mut work.x, &mut work.lu).map_err(|_| singular())?;
+                self.cone_floor(omega, work.x[n - 1])
             }
         };
         let check: f64 = work.x.iter().map(|u| u.re + u.im).sum::<f64>() + floor.force.re + floor.force.im;
@@ -389,6 +437,10 @@ impl Plan {
                 let u = tridiagonal::solve_last(&work.diag, &work.off, &self.loads).map_err(|_| singular())?;
                 self.dashpot_floor(omega, u)
             }
+            Coupling::Cone { .. } => {
+                let u = tridiagonal::solve_last(&work.diag, &work.off, &self.loads).map_err(|_| singular())?;
+                self.cone_floor(omega, u)
+            }
         };
         if !(floor.force.re + floor.force.im + floor.velocity.re + floor.velocity.im).is_finite() {
             return Err(singular());
@@ -406,6 +458,19 @@ impl Plan {
     fn dashpot_floor(&self, omega: f64, u_n: Complex64) -> Floor {
         let velocity = I * omega * u_n;
         Floor { force: self.rock_impedance * velocity, velocity, acceleration: I * omega * velocity }
+    }
+
+    /// The cone floor: F_floor = S(ω)·U_N, v_t = iωU_N.
+    #[inline]
+    fn cone_floor(&self, omega: f64, u_n: Complex64) -> Floor {
+        let s = self.cone.map_or(ZERO, |c| c.at(omega));
+        let velocity = I * omega * u_n;
+        Floor { force: s * u_n, velocity, acceleration: I * omega * velocity }
+    }
+
+    /// The cone floor's constants (`coupling=cone` only).
+    pub fn cone_floor_model(&self) -> Option<ConeFloor> {
+        self.cone
     }
 
     /// K(ω) into `work.diag` / `work.off`.
@@ -446,6 +511,9 @@ impl Plan {
         }
         if self.coupling == Coupling::Dashpot {
             diag[diag.len() - 1] += I * (omega * self.rock_impedance);
+        }
+        if let Some(c) = &self.cone {
+            diag[diag.len() - 1] += c.at(omega);
         }
         let check: f64 = diag.iter().chain(off.iter()).map(|k| k.re + k.im).sum();
         if !check.is_finite() {

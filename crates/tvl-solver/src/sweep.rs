@@ -466,13 +466,20 @@ impl Plan {
             let z = self.rock_impedance;
             diag[n - 1].im = lanes(|l| diag[n - 1].im[l] + omega[l] * z);
         }
+        // The cone floor's S(ω) = K − ω²ΔM + iωC per lane.
+        let cone = self
+            .cone
+            .map(|c| Cx { re: lanes(|l| c.stiffness - w2[l] * c.added_mass), im: lanes(|l| omega[l] * c.damping) });
+        if let Some(s) = cone {
+            diag[n - 1] = diag[n - 1] + s;
+        }
         let check: f64 = diag.iter().chain(off.iter()).map(|k| k.sum(LANES)).sum();
         if !check.is_finite() {
             return false;
         }
 
         // LU with partial pivoting, as ?gtsv, branch-free over the lanes.
-        let m = if dashpot { n } else { n - 1 };
+        let m = if dashpot || cone.is_some() { n } else { n - 1 };
         let mut ok = [true; LANES];
         let mut last = Cx::ZERO;
         if m > 0 {
@@ -543,7 +550,9 @@ impl Plan {
             return false;
         }
         let iw = Cx { re: [0.0; LANES], im: omega };
-        let (force, velocity) = if dashpot {
+        let (force, velocity) = if let Some(s) = cone {
+            (s * last, iw * last)
+        } else if dashpot {
             let v = iw * last;
             (v * self.rock_impedance, v)
         } else {

@@ -38,6 +38,11 @@ fn fig6_nearly_massless_ballast_matches_wettschureck() {
             tracks: vec![reference.clone(), with_mat],
             comparisons: vec![Comparison { track: 1, reference: 0, source: SourceId(99) }],
             sweeps: Vec::new(),
+            transfers: Vec::new(),
+            limit: None,
+            excitations: Vec::new(),
+            costs: Vec::new(),
+            choices: Vec::new(),
         };
         let solution = tvl_solver::solve_model(&model).unwrap();
         let cmp = &solution.comparisons[0];

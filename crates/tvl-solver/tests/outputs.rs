@@ -78,7 +78,7 @@ fn depths_areas_and_footprint() {
 /// F = ρCA·v_t; always a_t = iω v_t; U_N = 0 on a rigid floor.
 #[test]
 fn floor_relations() {
-    for coupling in [Coupling::Rigid, Coupling::Dashpot] {
+    for coupling in [Coupling::Rigid, Coupling::Dashpot, Coupling::Cone { nu: 0.25 }] {
         let mut track = table1(true);
         track.components.last_mut().unwrap().kind = ComponentKind::Rock { rho: 2700.0, cp: 5000.0, coupling };
         let plan = Plan::new(&track).unwrap();
@@ -97,6 +97,11 @@ fn floor_relations() {
                 Coupling::Dashpot => {
                     assert!(rel(floor.velocity, iw * u.last().unwrap()) < 1e-15);
                     assert!(rel(floor.force, z * floor.velocity) < 1e-15);
+                }
+                Coupling::Cone { .. } => {
+                    let s = plan.cone_floor_model().unwrap().at(omega);
+                    assert!(rel(floor.velocity, iw * u.last().unwrap()) < 1e-15);
+                    assert!(rel(floor.force, s * u.last().unwrap()) < 1e-15);
                 }
             }
         }
@@ -249,6 +254,11 @@ fn insertion_loss_of_table1() {
         tracks: vec![table1(false), table1(true)],
         comparisons: vec![Comparison { track: 1, reference: 0, source: SourceId(42) }],
         sweeps: Vec::new(),
+        transfers: Vec::new(),
+        limit: None,
+        excitations: Vec::new(),
+        costs: Vec::new(),
+        choices: Vec::new(),
     };
     let s = solve_model(&model).unwrap();
     let (r, t, c) = (&s.tracks[0], &s.tracks[1], &s.comparisons[0]);
@@ -324,6 +334,11 @@ fn unsolvable_tracks_are_errors() {
         tracks: vec![table1(false), other],
         comparisons: vec![Comparison { track: 1, reference: 0, source: SourceId(5) }],
         sweeps: Vec::new(),
+        transfers: Vec::new(),
+        limit: None,
+        excitations: Vec::new(),
+        costs: Vec::new(),
+        choices: Vec::new(),
     };
     assert!(matches!(solve_model(&model), Err(SolveError::GridMismatch { source: SourceId(5), .. })));
     // Broken IR: a component on the wrong node, loads past the end.

@@ -80,8 +80,18 @@ impl TrackBuilder {
             length,
             width,
             before_component: self.track.components.len(),
+            shape: SpreadShape::Prism,
             source,
         });
+        self
+    }
+
+    /// `spread … shape=cone` before the next component.
+    pub fn cone_spread(mut self, angle_deg: f64, length: f64, width: f64) -> TrackBuilder {
+        self = self.spread(angle_deg, length, width);
+        if let Some(s) = self.track.spread.as_mut() {
+            s.shape = SpreadShape::Cone;
+        }
         self
     }
 

@@ -418,6 +418,7 @@ fn facts(s: &mut String, track: &Track, ci: usize, g: Option<&Geometry>) {
             let coupling = match coupling {
                 Coupling::Rigid => "rigid (the paper's: U_N = 0)",
                 Coupling::Dashpot => "dashpot (iωρCA at node N)",
+                Coupling::Cone { .. } => "cone (Wolf's cone model: K + iωC − ω²ΔM at node N)",
             };
             let _ = writeln!(s, "- coupling {coupling}");
             match g.and_then(|g| g.footprint) {

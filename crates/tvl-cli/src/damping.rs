@@ -1,0 +1,292 @@
+//! `tvl damping`: the apparent damping of a random granular layer (the
+//! paper's §3.2, Fig. 4(d)). A layer is `n` parallel spring–mass–spring load
+//! paths whose stiffness and mass scatter with a coefficient of variation
+//! `cov`; the single spring–mass–spring system that matches the transfer
+//! stiffness K12(ω) of the assembly has a damping ratio well above the
+//! material damping of its springs. The assembly and the fit are those of the
+//! `random-msd` plugin (its rlib), so the command and the plugin agree by
+//! construction.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use clap::Args;
+use plotters::prelude::*;
+use random_msd::assembly::{self, Subsystem};
+use random_msd::fit::{apparent_damping, FitError};
+
+#[derive(Args, Debug)]
+pub struct DampingArgs {
+    /// Number of parallel load paths (subsystems).
+    #[arg(long, short = 'n', default_value_t = 1000, value_name = "N")]
+    pub subsystems: usize,
+    /// Coefficient of variation of the paths' stiffness and mass: one value
+    /// (`0.3` or `30%`) or a range `FROM..TO` swept in --steps values.
+    #[arg(long, value_name = "X | FROM..TO")]
+    pub cov: String,
+    /// Number of values of a --cov range (both ends included).
+    #[arg(long, default_value_t = 10, value_name = "K")]
+    pub steps: usize,
+    /// Seed of the random generator: the same seed gives the same layer.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Material damping ratio ξ of every spring (`0.02` or `2%`).
+    #[arg(long, default_value = "0.02", value_name = "XI")]
+    pub damp: String,
+    /// Also draw the curve (apparent damping against cov) as SVG to this file.
+    #[arg(long, value_name = "PATH.svg")]
+    pub plot: Option<PathBuf>,
+}
+
+/// One point of the curve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Point {
+    pub cov: f64,
+    /// Apparent damping ratio from the half-power bandwidth.
+    pub half_power: f64,
+    /// Apparent damping ratio from the complex least-squares fit.
+    pub least_squares: f64,
+    /// The fitted resonance over the mean path's blocked resonance.
+    pub resonance_ratio: f64,
+}
+
+/// The mean load path: the layer of the paper's Fig. 4 (0.4 m, E 200 MPa,
+/// 2100 kg/m³, 1 m²) shared among `n` paths. The apparent damping does not
+/// depend on this choice (scaling k or m only moves the resonance).
+pub fn mean_path(n: usize, damp: f64) -> Subsystem {
+    Subsystem::mean_of_layer(200e6, 2100.0, 0.4, 1.0, n, damp)
+}
+
+/// The apparent damping of `n` random paths with scatter `cov`.
+pub fn point(n: usize, cov: f64, seed: u64, damp: f64) -> Result<Point, FitError> {
+    let mean = mean_path(n, damp);
+    let subs = assembly::assemble(mean, n, cov, seed);
+    let fit = apparent_damping(&subs)?;
+    Ok(Point {
+        cov,
+        half_power: fit.half_power.damping,
+        least_squares: fit.least_squares.damping,
+        resonance_ratio: fit.least_squares.resonance / mean.blocked_resonance(),
+    })
+}
+
+/// A ratio written `0.3` or `30%`.
+fn ratio(text: &str) -> Result<f64, String> {
+    let t = text.trim();
+    let (num, scale) = match t.strip_suffix('%') {
+        Some(n) => (n.trim(), 0.01),
+        None => (t, 1.0),
+    };
+    let v: f64 = num.parse().map_err(|_| format!("`{text}` is not a ratio (write 0.3 or 30%)"))?;
+    Ok(v * scale)
+}
+
+/// The cov values of `--cov` and `--steps`.
+fn cov_values(cov: &str, steps: usize) -> Result<Vec<f64>, String> {
+    let values = match cov.split_once("..") {
+        Some((a, b)) => {
+            let (a, b) = (ratio(a)?, ratio(b)?);
+            if steps < 2 {
+                return Err("--steps must be at least 2 for a --cov range".into());
+            }
+            (0..steps).map(|i| a + (b - a) * i as f64 / (steps - 1) as f64).collect()
+        }
+        None => vec![ratio(cov)?],
+    };
+    if let Some(v) = values.iter().find(|v| !(0.0..1.0).contains(*v)) {
+        return Err(format!("--cov must be in [0, 1), found {v}"));
+    }
+    Ok(values)
+}
+
+pub fn run(args: &DampingArgs) -> u8 {
+    match run_inner(args) {
+        Ok(text) => {
+            print!("{text}");
+            0
+        }
+        Err(msg) => {
+            eprintln!("tvl damping: {msg}");
+            2
+        }
+    }
+}
+
+fn run_inner(args: &DampingArgs) -> Result<String, String> {
+    if !(1..=1_000_000).contains(&args.subsystems) {
+        return Err(format!("--subsystems must be in 1 … 1000000, found {}", args.subsystems));
+    }
+    let damp = ratio(&args.damp)?;
+    if !(0.0..1.0).contains(&damp) {
+        return Err(format!("--damp must be in [0, 1), found {damp}"));
+    }
+    let covs = cov_values(&args.cov, args.steps)?;
+    let mut points = Vec::with_capacity(covs.len());
+    for &cov in &covs {
+        points.push(point(args.subsystems, cov, args.seed, damp).map_err(|e| format!("cov {cov}: {e}"))?);
+    }
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "apparent damping of {} random spring–mass–spring paths (seed {}, material damping {:.1} %)",
+        args.subsystems,
+        args.seed,
+        100.0 * damp
+    );
+    if points.len() == 1 {
+        let p = points[0];
+        let _ = writeln!(out, "  cov                  {:.1} %", 100.0 * p.cov);
+        let _ = writeln!(out, "  ξ, half-power        {:.4}", p.half_power);
+        let _ = writeln!(out, "  ξ, least squares     {:.4}", p.least_squares);
+        let _ = writeln!(out, "  f₀ / f₀ of the mean  {:.4}", p.resonance_ratio);
+    } else {
+        let _ = writeln!(out, "   cov %   ξ half-power   ξ least squares   f₀/f₀,mean");
+        for p in &points {
+            let _ = writeln!(
+                out,
+                "{:>8.1}   {:>12.4}   {:>15.4}   {:>10.4}",
+                100.0 * p.cov,
+                p.half_power,
+                p.least_squares,
+                p.resonance_ratio
+            );
+        }
+    }
+    if let Some(path) = &args.plot {
+        let title = format!("Apparent damping, {} random paths (seed {})", args.subsystems, args.seed);
+        let svg = render(&points, damp, &title).map_err(|e| format!("drawing the figure: {e}"))?;
+        std::fs::write(path, svg).map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
+        let _ = writeln!(out, "wrote {}", path.display());
+    }
+    Ok(out)
+}
+
+const WIDTH: u32 = 900;
+const HEIGHT: u32 = 560;
+const FONT: &str = "sans-serif";
+
+fn font(px: u32) -> FontDesc<'static> {
+    (FONT, px as f64 * 1.24).into_font()
+}
+
+/// The curve of Fig. 4(d) as SVG: apparent damping (%) against cov (%).
+pub fn render(points: &[Point], damp: f64, title: &str) -> Result<String, Box<dyn std::error::Error>> {
+    let mut svg = String::new();
+    {
+        let blue = RGBColor(0x00, 0x72, 0xB2);
+        let orange = RGBColor(0xD5, 0x5E, 0x00);
+        let grey = RGBColor(0x55, 0x55, 0x55);
+        let x_hi = points.iter().map(|p| 100.0 * p.cov).fold(0.0f64, f64::max).max(1.0) * 1.05;
+        let y_hi = points.iter().map(|p| 100.0 * p.half_power.max(p.least_squares)).fold(100.0 * damp, f64::max);
+        let y_hi = (y_hi * 1.1).max(1.0);
+        let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let body = root.titled(title, font(19).color(&BLACK))?;
+        let mut chart = ChartBuilder::on(&body)
+            .margin_top(8)
+            .margin_left(8)
+            .margin_right(20)
+            .margin_bottom(6)
+            .x_label_area_size(52)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..x_hi, 0.0..y_hi)?;
+        chart
+            .configure_mesh()
+            .x_desc("Coefficient of variation of the paths (%)")
+            .y_desc("Apparent damping ratio ξ (%)")
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .y_label_formatter(&|v| format!("{v:.0}"))
+            .axis_desc_style(font(15).color(&BLACK))
+            .label_style(font(13).color(&RGBColor(0x22, 0x22, 0x22)))
+            .bold_line_style(RGBColor(0xC8, 0xC8, 0xC8).stroke_width(1))
+            .light_line_style(RGBColor(0xEC, 0xEC, 0xEC).stroke_width(1))
+            .axis_style(RGBColor(0x44, 0x44, 0x44).stroke_width(1))
+            .draw()?;
+        let series = |f: fn(&Point) -> f64| points.iter().map(move |p| (100.0 * p.cov, 100.0 * f(p)));
+        chart
+            .draw_series(LineSeries::new(series(|p| p.half_power), blue.stroke_width(2)))?
+            .label("half-power bandwidth")
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], blue.stroke_width(2)));
+        chart.draw_series(series(|p| p.half_power).map(|(x, y)| Circle::new((x, y), 3, blue.filled())))?;
+        chart
+            .draw_series(LineSeries::new(series(|p| p.least_squares), orange.stroke_width(2)))?
+            .label("least-squares SDOF fit")
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], orange.stroke_width(2)));
+        chart.draw_series(series(|p| p.least_squares).map(|(x, y)| Circle::new((x, y), 3, orange.filled())))?;
+        chart
+            .draw_series(LineSeries::new(vec![(0.0, 100.0 * damp), (x_hi, 100.0 * damp)], grey.stroke_width(1)))?
+            .label("material damping")
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], grey.stroke_width(1)));
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .label_font(font(14).color(&BLACK))
+            .background_style(WHITE.mix(0.9))
+            .border_style(RGBColor(0xB0, 0xB0, 0xB0))
+            .draw()?;
+        root.present()?;
+    }
+    Ok(svg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_path_without_scatter_recovers_the_material_damping() {
+        for damp in [0.02, 0.05, 0.15] {
+            let p = point(1, 0.0, 1, damp).unwrap();
+            assert!((p.half_power - damp).abs() < 1e-6 * damp.max(0.1), "{p:?}");
+            assert!((p.least_squares - damp).abs() < 1e-9, "{p:?}");
+            // n = 1 is the mean path whatever cov (the factors are normalised).
+            let q = point(1, 0.4, 9, damp).unwrap();
+            assert!((q.least_squares - damp).abs() < 1e-9, "{q:?}");
+        }
+    }
+
+    #[test]
+    fn apparent_damping_grows_with_scatter() {
+        let covs = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5];
+        let pts: Vec<Point> = covs.iter().map(|&c| point(1000, c, 1, 0.02).unwrap()).collect();
+        // The least-squares fit weighs the whole resonance and grows steadily;
+        // the half-power bandwidth reads a rougher curve and only trends up.
+        for w in pts.windows(2) {
+            assert!(w[1].least_squares > w[0].least_squares, "{pts:?}");
+        }
+        assert!(pts[5].half_power > pts[3].half_power && pts[3].half_power > pts[1].half_power, "{pts:?}");
+        for p in &pts[3..] {
+            assert!(p.least_squares >= 0.15 && p.half_power >= 0.15, "{p:?}");
+        }
+        for p in &pts {
+            println!("n 1000 cov {:.2}: ξ half-power {:.4}, least squares {:.4}", p.cov, p.half_power, p.least_squares);
+        }
+    }
+
+    #[test]
+    fn the_seed_decides_the_layer() {
+        let a = point(200, 0.3, 7, 0.02).unwrap();
+        let b = point(200, 0.3, 7, 0.02).unwrap();
+        let c = point(200, 0.3, 8, 0.02).unwrap();
+        assert_eq!(a, b);
+        assert_ne!(a, c);
+    }
+
+    #[test]
+    fn cov_arguments() {
+        assert_eq!(cov_values("30%", 10).unwrap(), vec![0.3]);
+        let v = cov_values("0.05..0.5", 10).unwrap();
+        assert_eq!(v.len(), 10);
+        assert!((v[0] - 0.05).abs() < 1e-15 && (v[9] - 0.5).abs() < 1e-15 && (v[1] - 0.1).abs() < 1e-15);
+        assert!(cov_values("1.2", 10).is_err());
+        assert!(cov_values("0.1..0.2", 1).is_err());
+        assert!(cov_values("abc", 10).is_err());
+    }
+
+    #[test]
+    fn the_figure_is_an_svg() {
+        let pts: Vec<Point> = [0.0, 0.25, 0.5].iter().map(|&c| point(100, c, 1, 0.02).unwrap()).collect();
+        let svg = render(&pts, 0.02, "t").unwrap();
+        assert!(svg.starts_with("<svg") && svg.contains("least-squares SDOF fit"), "{}", &svg[..200]);
+    }
+}

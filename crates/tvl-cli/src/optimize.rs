@@ -1,0 +1,419 @@
+//! `tvl optimize`: evaluate every combination of a file's `choose`
+//! alternatives against its `limit`, print the cheapest design that meets it
+//! and the Pareto front of cost against room level (docs/language.md, `choose`).
+//!
+//! Each design is the file's text with the chosen values written in and the
+//! `choose` lines removed, checked like a written file (so every value passes
+//! the same diagnostics) and solved for its one track. The search is
+//! exhaustive, in parallel, up to [`MAX_DESIGNS`].
+
+use std::io::{self, IsTerminal, Write};
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use serde::Serialize;
+use tvl_parser::ir::{ExcitationKind, Model};
+use tvl_parser::{Code, Diagnostic, Plugins};
+
+use crate::files::{self, Source};
+use crate::output;
+
+/// The most designs `tvl optimize` evaluates; above it, it refuses rather than
+/// sampling (docs/language.md).
+pub const MAX_DESIGNS: usize = 10_000;
+
+#[derive(Args, Debug)]
+pub struct OptimizeArgs {
+    /// The .tvl file with `choose`, `cost` and `limit` statements.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// `table`: the cheapest design and the Pareto front; `json`: the same and
+    /// every design, for tools.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Write to this file (atomically) instead of standard output.
+    #[arg(long, short, value_name = "PATH")]
+    pub output: Option<PathBuf>,
+    /// Also draw cost against room level (every design, the Pareto front and
+    /// the limit) as SVG to this file.
+    #[arg(long, value_name = "PATH.svg")]
+    pub plot: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum Format {
+    Table,
+    Json,
+}
+
+/// One evaluated design.
+#[derive(Debug, Clone, Serialize)]
+pub struct Design {
+    pub track: String,
+    /// `COMPONENT.PARAM` → value as written, per `choose` of the track.
+    pub choices: Vec<(String, String)>,
+    pub cost_per_m: Option<f64>,
+    pub total_dba: f64,
+    pub margin_db: f64,
+    pub pass: bool,
+}
+
+pub fn run(args: &OptimizeArgs, env: &crate::Env) -> u8 {
+    let src = match env.load(&args.file) {
+        Ok(s) => s,
+        Err(msg) => {
+            eprintln!("tvl: {msg}");
+            return 2;
+        }
+    };
+    files::report(&src, &src.checked.diagnostics);
+    let Some(model) = src.checked.model.as_ref() else {
+        eprintln!("{}: the file has errors; nothing optimized", src.name);
+        return 1;
+    };
+    if model.limit.is_none() {
+        eprintln!("tvl: {}: `tvl optimize` needs a `limit` statement (e.g. `limit 32dBA transfer=NAME`)", src.name);
+        return 2;
+    }
+    // Designs per track: the product of its choices' value counts.
+    let mut jobs: Vec<(usize, Vec<usize>)> = Vec::new();
+    let mut total: usize = 0;
+    for ti in 0..model.tracks.len() {
+        let counts: Vec<usize> = model.choices.iter().filter(|c| c.track == ti).map(|c| c.values.len()).collect();
+        let n = counts.iter().try_fold(1usize, |a, &c| a.checked_mul(c)).unwrap_or(usize::MAX);
+        total = total.saturating_add(n);
+        if total > MAX_DESIGNS {
+            let at =
+                model.choices.iter().find(|c| c.track == ti).map(|c| src.checked.span_of(c.source)).unwrap_or_default();
+            let d = Diagnostic::new(
+                Code::Range,
+                at,
+                format!(
+                    "the choices form more than {MAX_DESIGNS} designs (track `{}` alone: {n})",
+                    model.tracks[ti].name
+                ),
+            )
+            .with_label("too many combinations")
+            .with_help(format!(
+                "tvl optimize searches exhaustively, at most {MAX_DESIGNS} designs, and does not sample: \
+                 drop alternatives, or split the file"
+            ));
+            files::report(&src, std::slice::from_ref(&d));
+            return 1;
+        }
+        for k in 0..n {
+            // Mixed radix, the first `choose` varying slowest.
+            let mut idx = vec![0; counts.len()];
+            let mut rest = k;
+            for (j, &c) in counts.iter().enumerate().rev() {
+                idx[j] = rest % c;
+                rest /= c;
+            }
+            jobs.push((ti, idx));
+        }
+    }
+
+    let bar = ProgressBar::with_draw_target(Some(jobs.len() as u64), ProgressDrawTarget::hidden());
+    if std::io::stderr().is_terminal() {
+        bar.set_draw_target(ProgressDrawTarget::stderr());
+        bar.set_style(
+            ProgressStyle::with_template("optimize [{bar:40}] {pos}/{len} designs, {eta} left")
+                .unwrap_or_else(|_| ProgressStyle::default_bar())
+                .progress_chars("=> "),
+        );
+    }
+    let results: Vec<Result<Design, (String, Vec<Diagnostic>)>> = jobs
+        .par_iter()
+        .map(|(ti, idx)| {
+            let r = evaluate(&src, model, *ti, idx);
+            bar.inc(1);
+            r
+        })
+        .collect();
+    bar.finish_and_clear();
+    let mut designs = Vec::with_capacity(results.len());
+    for r in results {
+        match r {
+            Ok(d) => designs.push(d),
+            Err((text, diags)) => {
+                eprintln!("tvl: a design of {} failed:", src.name);
+                files::report_text(&format!("{} (design)", src.name), &text, &diags);
+                return 1;
+            }
+        }
+    }
+    let best = cheapest(&designs);
+    let front = pareto(&designs);
+    let limit = model.limit.as_ref().map_or(f64::NAN, |l| l.level_dba);
+    if let Some(path) = &args.plot {
+        if let Err(msg) = output::write_atomic(path, |w| w.write_all(svg(&designs, &front, limit).as_bytes())) {
+            eprintln!("tvl: {msg}");
+            return 2;
+        }
+    }
+    let result = output::emit(args.output.as_deref(), |w| match args.format {
+        Format::Table => write_table(w, &src.name, limit, &designs, best, &front),
+        Format::Json => {
+            let j = JsonOptimize {
+                limit_dba: limit,
+                designs: designs.len(),
+                cheapest: best.map(|i| &designs[i]),
+                pareto: front.iter().map(|&i| &designs[i]).collect(),
+                all: &designs,
+            };
+            serde_json::to_writer(&mut *w, &j).map_err(io::Error::other)?;
+            writeln!(w)
+        }
+    });
+    match result {
+        Ok(()) => 0,
+        Err(msg) => {
+            eprintln!("tvl: {msg}");
+            2
+        }
+    }
+}
+
+/// The file's text with design `idx` of track `ti` written in and every
+/// `choose` line removed.
+pub fn variant_text(src: &Source, model: &Model, ti: usize, idx: &[usize]) -> String {
+    // (start, end, replacement), applied from the back.
+    let mut edits: Vec<(usize, usize, String)> = Vec::new();
+    for c in &model.choices {
+        let s = src.checked.span_of(c.source);
+        edits.push((s.start, s.end, String::new()));
+    }
+    for (j, c) in model.choices.iter().filter(|c| c.track == ti).enumerate() {
+        let t = src.checked.span_of(c.target);
+        let param = c.parameter.split('.').nth(1).unwrap_or("");
+        let text = format!("{param}={}", c.values_text[idx[j]]);
+        edits.push((t.start, t.end, if c.replace { text } else { format!(" {text}") }));
+    }
+    edits.sort_by_key(|e| std::cmp::Reverse((e.0, e.1)));
+    let mut out = src.text.clone();
+    for (a, b, r) in edits {
+        out.replace_range(a..b, &r);
+    }
+    out
+}
+
+fn evaluate(src: &Source, model: &Model, ti: usize, idx: &[usize]) -> Result<Design, (String, Vec<Diagnostic>)> {
+    let text = variant_text(src, model, ti, idx);
+    // The registry already holds the kinds of the file's plugins.
+    let checked =
+        tvl_parser::check(&text, &src.checked.registry, Plugins::Skip { reason: "loaded once, for the file" });
+    let Some(m) = checked.model.as_ref() else {
+        return Err((text, checked.diagnostics));
+    };
+    // Only track `ti`: a model of that one track.
+    let mut one = m.clone();
+    one.tracks = vec![m.tracks[ti].clone()];
+    one.comparisons.clear();
+    one.sweeps.clear();
+    one.choices.clear();
+    one.excitations = m
+        .excitations
+        .iter()
+        .filter(|e| e.track == ti)
+        .cloned()
+        .map(|mut e| {
+            e.track = 0;
+            e
+        })
+        .collect();
+    one.costs = m
+        .costs
+        .iter()
+        .filter(|c| c.track == ti)
+        .copied()
+        .map(|mut c| {
+            c.track = 0;
+            c
+        })
+        .collect();
+    let full = one.excitations.iter().any(|e| matches!(e.kind, ExcitationKind::Roughness { .. }));
+    let options = tvl_solver::SolveOptions { threads: std::num::NonZeroUsize::MIN };
+    let solved = if full { tvl_solver::solve_model(&one) } else { tvl_solver::solve_model_bands(&one, options) };
+    let sol = match solved {
+        Ok(s) => s,
+        Err(e) => {
+            let span = e.source().map(|id| checked.span_of(id)).unwrap_or_default();
+            return Err((text, vec![Diagnostic::new(Code::Singular, span, e.to_string())]));
+        }
+    };
+    let report = tvl_solver::levels::assess_model(&one, &sol).expect("the model has a limit");
+    let a = &report.tracks[0];
+    let choices = model
+        .choices
+        .iter()
+        .filter(|c| c.track == ti)
+        .enumerate()
+        .map(|(j, c)| (c.parameter.clone(), c.values_text[idx[j]].clone()))
+        .collect();
+    Ok(Design {
+        track: model.tracks[ti].name.clone(),
+        choices,
+        cost_per_m: one.track_cost(0),
+        total_dba: a.levels.total_dba,
+        margin_db: a.margin_db,
+        pass: a.pass,
+    })
+}
+
+/// The cheapest design that meets the limit (the quieter on a tie).
+pub fn cheapest(designs: &[Design]) -> Option<usize> {
+    (0..designs.len()).filter(|&i| designs[i].pass && designs[i].cost_per_m.is_some()).min_by(|&a, &b| {
+        let (x, y) = (&designs[a], &designs[b]);
+        x.cost_per_m.unwrap_or(0.0).total_cmp(&y.cost_per_m.unwrap_or(0.0)).then(x.total_dba.total_cmp(&y.total_dba))
+    })
+}
+
+/// The designs no other design beats in both cost and level, cheapest first.
+pub fn pareto(designs: &[Design]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..designs.len()).filter(|&i| designs[i].cost_per_m.is_some()).collect();
+    order.sort_by(|&a, &b| {
+        let (x, y) = (&designs[a], &designs[b]);
+        x.cost_per_m.unwrap_or(0.0).total_cmp(&y.cost_per_m.unwrap_or(0.0)).then(x.total_dba.total_cmp(&y.total_dba))
+    });
+    let mut front = Vec::new();
+    let mut best = f64::INFINITY;
+    for i in order {
+        if designs[i].total_dba < best {
+            best = designs[i].total_dba;
+            front.push(i);
+        }
+    }
+    front
+}
+
+#[derive(Serialize)]
+struct JsonOptimize<'a> {
+    limit_dba: f64,
+    designs: usize,
+    cheapest: Option<&'a Design>,
+    pareto: Vec<&'a Design>,
+    all: &'a [Design],
+}
+
+fn describe(d: &Design) -> String {
+    let c: Vec<String> = d.choices.iter().map(|(k, v)| format!("{k}={v}")).collect();
+    if c.is_empty() {
+        format!("{} (as written)", d.track)
+    } else {
+        format!("{} with {}", d.track, c.join(" "))
+    }
+}
+
+fn write_table(
+    w: &mut dyn Write,
+    name: &str,
+    limit: f64,
+    designs: &[Design],
+    best: Option<usize>,
+    front: &[usize],
+) -> io::Result<()> {
+    let passing = designs.iter().filter(|d| d.pass).count();
+    writeln!(w, "{name}: {} designs, {passing} meet the limit of {limit:.1} dB(A)", designs.len())?;
+    writeln!(w)?;
+    match best {
+        Some(i) => {
+            let d = &designs[i];
+            writeln!(
+                w,
+                "cheapest design that meets the limit: {}\n  cost {:.0} per m, {:.1} dB(A), margin {:+.1} dB",
+                describe(d),
+                d.cost_per_m.unwrap_or(0.0),
+                d.total_dba,
+                d.margin_db
+            )?;
+        }
+        None => writeln!(w, "no design with a cost meets the limit")?,
+    }
+    writeln!(w)?;
+    writeln!(w, "Pareto front (cost against room level):")?;
+    writeln!(w, "  {:>10}  {:>8}  {:>5}  design", "cost /m", "dB(A)", "")?;
+    for &i in front {
+        let d = &designs[i];
+        writeln!(
+            w,
+            "  {:>10.0}  {:>8.1}  {:>5}  {}",
+            d.cost_per_m.unwrap_or(0.0),
+            d.total_dba,
+            if d.pass { "PASS" } else { "FAIL" },
+            describe(d)
+        )?;
+    }
+    Ok(())
+}
+
+/// Cost (x) against room level (y): every design as a grey dot, the Pareto
+/// front as a line, the limit as a dashed line.
+fn svg(designs: &[Design], front: &[usize], limit: f64) -> String {
+    let pts: Vec<(f64, f64)> = designs.iter().filter_map(|d| Some((d.cost_per_m?, d.total_dba))).collect();
+    let (w, h, m) = (640.0, 420.0, 60.0);
+    let (mut x0, mut x1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.0), a.1.max(p.0)));
+    let (mut y0, mut y1) = pts.iter().fold((limit, limit), |a, p| (a.0.min(p.1), a.1.max(p.1)));
+    if x1.partial_cmp(&x0) != Some(std::cmp::Ordering::Greater) {
+        x0 -= 1.0;
+        x1 += 1.0;
+    }
+    if y1.partial_cmp(&y0) != Some(std::cmp::Ordering::Greater) {
+        y0 -= 1.0;
+        y1 += 1.0;
+    }
+    let (dx, dy) = ((x1 - x0) * 0.05, (y1 - y0) * 0.05);
+    let (x0, x1, y0, y1) = (x0 - dx, x1 + dx, y0 - dy, y1 + dy);
+    let sx = |x: f64| m + (x - x0) / (x1 - x0) * (w - 2.0 * m);
+    let sy = |y: f64| h - m - (y - y0) / (y1 - y0) * (h - 2.0 * m);
+    let mut s = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" \
+         font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"{w}\" height=\"{h}\" fill=\"white\"/>\n"
+    );
+    s += &format!(
+        "<rect x=\"{m}\" y=\"{m}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"black\"/>\n",
+        w - 2.0 * m,
+        h - 2.0 * m
+    );
+    for k in 0..=4 {
+        let (x, y) = (x0 + (x1 - x0) * k as f64 / 4.0, y0 + (y1 - y0) * k as f64 / 4.0);
+        s += &format!("<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{x:.0}</text>\n", sx(x), h - m + 18.0);
+        s += &format!("<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{y:.1}</text>\n", m - 6.0, sy(y) + 4.0);
+    }
+    s += &format!("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">cost per metre of track</text>\n", w / 2.0, h - 16.0);
+    s += &format!(
+        "<text x=\"16\" y=\"{}\" text-anchor=\"middle\" transform=\"rotate(-90 16 {})\">room level, dB(A)</text>\n",
+        h / 2.0,
+        h / 2.0
+    );
+    if limit.is_finite() {
+        s += &format!(
+            "<line x1=\"{m}\" x2=\"{}\" y1=\"{y:.1}\" y2=\"{y:.1}\" stroke=\"#c0392b\" stroke-dasharray=\"6 4\"/>\n\
+             <text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\" fill=\"#c0392b\">limit {limit:.1} dB(A)</text>\n",
+            w - m,
+            w - m - 4.0,
+            sy(limit) - 4.0,
+            y = sy(limit)
+        );
+    }
+    for (x, y) in &pts {
+        s += &format!("<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"3\" fill=\"#999\"/>\n", sx(*x), sy(*y));
+    }
+    let line: Vec<String> = front
+        .iter()
+        .filter_map(|&i| Some(format!("{:.1},{:.1}", sx(designs[i].cost_per_m?), sy(designs[i].total_dba))))
+        .collect();
+    s += &format!("<polyline points=\"{}\" fill=\"none\" stroke=\"#1f5fa8\" stroke-width=\"2\"/>\n", line.join(" "));
+    for &i in front {
+        if let Some(c) = designs[i].cost_per_m {
+            s += &format!(
+                "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"4\" fill=\"#1f5fa8\"/>\n",
+                sx(c),
+                sy(designs[i].total_dba)
+            );
+        }
+    }
+    s += "</svg>\n";
+    s
+}
