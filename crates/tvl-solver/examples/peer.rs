@@ -3,7 +3,7 @@
 //! solve alone, excluding start-up and parsing), and print the same lines:
 //! `solve_seconds S points N`, then the third-octave floor velocity levels.
 //!
-//! `cargo run --release -p tvl-solver --example peer -- FILE [--points N] [--repeat R] [--threads T]`
+//! `cargo run --release -p tvl-solver --example peer -- FILE [--points N] [--repeat R] [--threads T] [--spectra]`
 //! `--points N` replaces the file's grid by N linearly spaced points over its
 //! range (as the peer's `np.linspace`).
 
@@ -11,7 +11,7 @@ use std::time::Instant;
 
 use tvl_parser::ir::Grid;
 use tvl_parser::{check, Plugins, Registry};
-use tvl_solver::{solve_track_floor, SolveOptions};
+use tvl_solver::{solve_model_bands, solve_track_floor, SolveOptions};
 
 fn arg(args: &[String], name: &str) -> Option<usize> {
     args.iter().position(|a| a == name).and_then(|i| args.get(i + 1)).and_then(|v| v.parse().ok())
@@ -28,7 +28,7 @@ fn main() {
         std::process::exit(2)
     });
     let checked = check(&text, &Registry::builtin(), Plugins::Unsupported);
-    let Some(model) = checked.model else {
+    let Some(mut model) = checked.model else {
         eprintln!("{path} has errors: run `tvl check {path}`");
         std::process::exit(1)
     };
@@ -40,13 +40,27 @@ fn main() {
     let repeat = arg(&args, "--repeat").unwrap_or(1).max(1);
     let threads = arg(&args, "--threads").unwrap_or(1);
     let options = SolveOptions::threads(threads);
-    let mut solution = solve_track_floor(&track, options).expect("the track solves");
+    let points = track.grid.len();
+    // `--spectra`: keep the floor spectra (as the peer does) instead of
+    // streaming them into band sums (as `tvl solve` does for a table).
+    let spectra = args.iter().any(|a| a == "--spectra");
+    model.tracks = vec![track];
+    model.comparisons.clear();
+    model.sweeps.clear();
+    let solve = || {
+        if spectra {
+            solve_track_floor(&model.tracks[0], options).expect("the track solves")
+        } else {
+            solve_model_bands(&model, options).expect("the track solves").tracks.remove(0)
+        }
+    };
+    let mut solution = solve();
     let t = Instant::now();
     for _ in 0..repeat {
-        solution = solve_track_floor(&track, options).expect("the track solves");
+        solution = solve();
     }
     let dt = t.elapsed().as_secs_f64() / repeat as f64;
-    println!("solve_seconds {dt:.6} points {}", solution.frequency_hz.len());
+    println!("solve_seconds {dt:.6} points {points}");
     for (nom, lv) in solution.bands.layout.nominal_hz.iter().zip(&solution.bands.floor_velocity_db) {
         println!("{:>6} Hz  {lv:7.2} dB", format!("{nom}"));
     }

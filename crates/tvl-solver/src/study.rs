@@ -74,6 +74,9 @@ pub fn solve_sweep(
     };
     let results: Vec<PointResult> = if options.threads.get() == 1 {
         sweep.variants.iter().map(point).collect::<Result<_, _>>()?
+    } else if options.threads.get() == rayon::current_num_threads() {
+        // The global pool already has that many threads: no pool to build.
+        sweep.variants.par_iter().with_min_len(4).map(point).collect::<Result<_, _>>()?
     } else {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(options.threads.get())
