@@ -66,12 +66,10 @@ pub enum Code {
     WarnNearlyMassless,
     /// A plugin component that was not checked because plugins were not loaded.
     WarnPluginNotLoaded,
-    /// A track that no `compare` uses and that has nothing else to say: not used.
-    WarnUnused,
 }
 
 impl Code {
-    pub const ALL: [Code; 19] = [
+    pub const ALL: [Code; 18] = [
         Code::Syntax,
         Code::Unit,
         Code::Dimension,
@@ -90,7 +88,6 @@ impl Code {
         Code::WarnHighDamping,
         Code::WarnNearlyMassless,
         Code::WarnPluginNotLoaded,
-        Code::WarnUnused,
     ];
 
     pub fn as_str(&self) -> &'static str {
@@ -113,7 +110,6 @@ impl Code {
             Code::WarnHighDamping => "tvl::warning::high_damping",
             Code::WarnNearlyMassless => "tvl::warning::nearly_massless",
             Code::WarnPluginNotLoaded => "tvl::warning::plugin_not_loaded",
-            Code::WarnUnused => "tvl::warning::unused",
         }
     }
 
