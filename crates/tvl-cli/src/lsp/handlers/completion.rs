@@ -164,6 +164,11 @@ fn line_start(edit: &Edit<'_>, registry: &Registry, in_track: bool) -> Vec<Compl
             ("load", "a harmonic force on a component's node"),
             ("frequency", "the frequency grid of this track"),
             ("bands", "the band summary of this track"),
+            ("sweep", "vary a parameter: `sweep COMPONENT.PARAM FROM..TO steps=N [log]`"),
+            ("spectrum", "band force spectrum at a loaded component"),
+            ("roughness", "wheel/rail roughness spectrum turned into a contact force"),
+            ("cost", "the cost of a component, per metre of track or per cubic metre"),
+            ("choose", "alternatives for a parameter, searched by `tvl optimize`"),
         ]
     } else {
         &[
@@ -173,6 +178,8 @@ fn line_start(edit: &Edit<'_>, registry: &Registry, in_track: bool) -> Vec<Compl
             ("plugin", "load component kinds from a plugin"),
             ("track", "a track: components from the vehicle down to the rock"),
             ("compare", "insertion loss of tracks against a reference"),
+            ("transfer", "floor velocity level to room sound level, per band"),
+            ("limit", "a room noise limit in dB(A), e.g. `limit 32dBA transfer=NAME`"),
         ]
     };
     let mut items: Vec<CompletionItem> = keywords

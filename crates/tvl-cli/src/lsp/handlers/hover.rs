@@ -28,48 +28,49 @@ pub fn hover(world: &World, params: HoverParams) -> Option<Hover> {
     let registry = &doc.checked.registry;
     let first = line.first()?;
     let text = token.text;
-    let markdown = match first {
-        "track" => match index {
-            0 => keyword("track"),
-            1 => track_facts(doc, text.trim_end_matches('{')),
-            _ => None,
-        },
-        "spread" => match index {
-            0 => Some(statement_hover(registry.spread_schema())),
-            _ => param_hover(registry.spread_schema(), text),
-        },
-        "load" => match index {
-            0 => Some(statement_hover(registry.load_schema())),
-            1 => component_facts(doc, offset, text),
-            2 => {
-                quantity_line(text, Dimension::FORCE).map(|v| format!("**load amplitude** (downward positive)\n\n{v}"))
-            }
-            _ => param_hover(registry.load_schema(), text),
-        },
-        "frequency" => match index {
-            0 => keyword("frequency"),
-            1 => range_hover(text),
-            _ if text == "log" => Some("**`log`** — space the `points=N` of the grid geometrically".into()),
-            _ => param_hover(registry.frequency_schema(), text),
-        },
-        "compare" => match (index, text) {
-            (0, _) => keyword("compare"),
-            (_, "against") => keyword("against"),
-            _ => track_facts(doc, text),
-        },
-        "bands" | "tvl" | "plugin" | "sweep" => match index {
-            0 => keyword(first),
-            _ => None,
-        },
-        kind => {
-            let schema = registry.get(kind)?;
-            match index {
-                0 => Some(kind_hover(schema)),
+    let markdown =
+        match first {
+            "track" => match index {
+                0 => keyword("track"),
+                1 => track_facts(doc, text.trim_end_matches('{')),
+                _ => None,
+            },
+            "spread" => match index {
+                0 => Some(statement_hover(registry.spread_schema())),
+                _ => param_hover(registry.spread_schema(), text),
+            },
+            "load" => match index {
+                0 => Some(statement_hover(registry.load_schema())),
                 1 => component_facts(doc, offset, text),
-                _ => param_hover(schema, text),
+                2 => quantity_line(text, Dimension::FORCE)
+                    .map(|v| format!("**load amplitude** (downward positive)\n\n{v}")),
+                _ => param_hover(registry.load_schema(), text),
+            },
+            "frequency" => match index {
+                0 => keyword("frequency"),
+                1 => range_hover(text),
+                _ if text == "log" => Some("**`log`** — space the `points=N` of the grid geometrically".into()),
+                _ => param_hover(registry.frequency_schema(), text),
+            },
+            "compare" => match (index, text) {
+                (0, _) => keyword("compare"),
+                (_, "against") => keyword("against"),
+                _ => track_facts(doc, text),
+            },
+            "bands" | "tvl" | "plugin" | "sweep" | "transfer" | "limit" | "spectrum" | "roughness" | "cost"
+            | "choose" => match index {
+                0 => keyword(first),
+                _ => None,
+            },
+            kind => {
+                let schema = registry.get(kind)?;
+                match index {
+                    0 => Some(kind_hover(schema)),
+                    1 => component_facts(doc, offset, text),
+                    _ => param_hover(schema, text),
+                }
             }
-        }
-    }?;
+        }?;
     Some(Hover {
         contents: HoverContents::Markup(MarkupContent { kind: MarkupKind::Markdown, value: markdown }),
         range: Some(doc.index.range(&doc.text, token.span)),
@@ -85,7 +86,13 @@ fn keyword(word: &str) -> Option<String> {
         "track" => "`track NAME { … }` — one track: a chain of components from the vehicle down to a `rock`",
         "compare" => "`compare A B … against REF` — the insertion loss of each track against the reference",
         "against" => "`against REF` — the reference track of a comparison",
-        "sweep" => "`sweep COMPONENT.PARAM FROM..TO steps=N` — not supported by this version of tvl",
+        "sweep" => "`sweep COMPONENT.PARAM FROM..TO steps=N [log]` — solve the track for each value (several sweeps form the full grid)",
+        "transfer" => "`transfer NAME method=measured|empirical 20Hz=…dB …` — floor velocity level (re 1e-9 m/s) to room sound level, per band",
+        "limit" => "`limit 32dBA transfer=NAME` — the room noise limit; `tvl solve` reports pass or fail and the margin per track",
+        "spectrum" => "`spectrum COMPONENT 20Hz=1.2kN …` — the band force at a loaded component, replacing the unit load for levels",
+        "roughness" => "`roughness COMPONENT wheel_mass=… contact=… 20Hz=…dB …` — a roughness spectrum (dB re 1 µm) turned into a contact force",
+        "cost" => "`cost COMPONENT per_m=…` or `per_m3=… width=…` — the component's cost, for `tvl optimize`",
+        "choose" => "`choose COMPONENT.PARAM V1 V2 …` — alternatives that `tvl optimize` searches exhaustively",
         _ => return None,
     };
     Some(text.to_string())
