@@ -473,10 +473,9 @@ impl Plan {
         if let Some(s) = cone {
             diag[n - 1] = diag[n - 1] + s;
         }
-        let check: f64 = diag.iter().chain(off.iter()).map(|k| k.sum(LANES)).sum();
-        if !check.is_finite() {
-            return false;
-        }
+        // No separate finiteness pass over the assembled matrix: every entry the
+        // elimination uses flows into the floor values, which are checked below
+        // (a non-finite one sends the block to the scalar reference path).
 
         // LU with partial pivoting, as ?gtsv, branch-free over the lanes.
         let m = if dashpot || cone.is_some() { n } else { n - 1 };
