@@ -11,14 +11,20 @@ pub struct Source {
     pub name: String,
     pub text: String,
     pub checked: Checked,
+    /// The folder of the file: `file="…"` values are read relative to it.
+    pub dir: std::path::PathBuf,
 }
 
 /// Read and check one file. `Err` is an I/O problem (exit status 2).
 pub fn load(path: &Path, registry: &Registry, plugins: Plugins<'_>) -> Result<Source, String> {
     let name = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|e| format!("cannot read `{name}`: {}", io_reason(&e)))?;
-    let (text, checked) = tvl_parser::check_bytes(&bytes, registry, plugins);
-    Ok(Source { name, text, checked })
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => Path::new(".").to_path_buf(),
+    };
+    let (text, checked) = tvl_parser::check_bytes_in(&bytes, registry, plugins, Some(&dir));
+    Ok(Source { name, text, checked, dir })
 }
 
 fn io_reason(e: &std::io::Error) -> String {

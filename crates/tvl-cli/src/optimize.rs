@@ -182,11 +182,24 @@ pub fn variant_text(src: &Source, model: &Model, ti: usize, idx: &[usize]) -> St
     // (start, end, replacement), applied from the back.
     let mut edits: Vec<(usize, usize, String)> = Vec::new();
     for c in &model.choices {
-        let s = src.checked.span_of(c.source);
-        edits.push((s.start, s.end, String::new()));
+        let also = c.alternatives.iter().flat_map(|a| a.also.iter());
+        for id in std::iter::once(&c.source).chain(also) {
+            let s = src.checked.span_of(*id);
+            edits.push((s.start, s.end, String::new()));
+        }
     }
     for (j, c) in model.choices.iter().filter(|c| c.track == ti).enumerate() {
         let t = src.checked.span_of(c.target);
+        if let Some(alt) = &c.alternatives {
+            // A whole component: its statement, and its own cost if it has one.
+            edits.push((t.start, t.end, c.values_text[idx[j]].clone()));
+            if let Some(cost) = &alt.costs[idx[j]] {
+                let at = src.checked.span_of(alt.cost_target);
+                let cost = if alt.cost_replace { cost.clone() } else { format!("\n  {cost}") };
+                edits.push((at.start, at.end, cost));
+            }
+            continue;
+        }
         let param = c.parameter.split('.').nth(1).unwrap_or("");
         let text = format!("{param}={}", c.values_text[idx[j]]);
         edits.push((t.start, t.end, if c.replace { text } else { format!(" {text}") }));
@@ -202,8 +215,12 @@ pub fn variant_text(src: &Source, model: &Model, ti: usize, idx: &[usize]) -> St
 fn evaluate(src: &Source, model: &Model, ti: usize, idx: &[usize]) -> Result<Design, (String, Vec<Diagnostic>)> {
     let text = variant_text(src, model, ti, idx);
     // The registry already holds the kinds of the file's plugins.
-    let checked =
-        tvl_parser::check(&text, &src.checked.registry, Plugins::Skip { reason: "loaded once, for the file" });
+    let checked = tvl_parser::check_in(
+        &text,
+        &src.checked.registry,
+        Plugins::Skip { reason: "loaded once, for the file" },
+        Some(&src.dir),
+    );
     let Some(m) = checked.model.as_ref() else {
         return Err((text, checked.diagnostics));
     };

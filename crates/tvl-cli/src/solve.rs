@@ -73,6 +73,28 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
         }
         return 1;
     };
+    if env.verbose {
+        // The E of each slice of a layer with `E=PROFILE`.
+        for t in &model.tracks {
+            for c in &t.components {
+                if let tvl_parser::ir::ComponentKind::Layer { thickness, slice_e: Some(es), .. } = &c.kind {
+                    let h = thickness / es.len() as f64;
+                    let list: Vec<String> = es
+                        .iter()
+                        .enumerate()
+                        .map(|(i, e)| format!("{:.3}m {:.1}MPa", (i as f64 + 0.5) * h, e / 1e6))
+                        .collect();
+                    eprintln!(
+                        "{}: layer `{}`: {} slices, E at mid-slice depth in the layer: {}",
+                        t.name,
+                        c.name,
+                        es.len(),
+                        list.join(", ")
+                    );
+                }
+            }
+        }
+    }
     // The table and the band CSV need band values only: they stream, holding
     // no spectrum, so memory does not grow with the grid.
     // A `roughness` needs every frequency's driving-point receptance: no streaming.

@@ -12,6 +12,7 @@ use crate::syntax::{self, Ident, Item, Opt, Quantity, RangeAst, Stmt, StmtKind, 
 use crate::units::{self, Dimension};
 
 mod levels;
+mod profile;
 
 /// The largest frequency grid accepted, in points (SPEC leaves the limit to us;
 /// docs/language.md states it). Larger requests are a `tvl::frequency` error,
@@ -61,9 +62,23 @@ impl Checked {
 
 /// Check a whole file against a registry.
 pub fn check(source: &str, registry: &Registry, plugins: Plugins<'_>) -> Checked {
+    check_in(source, registry, plugins, None)
+}
+
+/// Check a whole file that lives in folder `dir`: `file="…"` values are read
+/// relative to it. Without a folder, a `file=` value is an error.
+pub fn check_in(source: &str, registry: &Registry, plugins: Plugins<'_>, dir: Option<&std::path::Path>) -> Checked {
     let (tree, mut diags) = syntax::parse(source);
     let mut registry = registry.clone();
-    let mut cx = Cx { diags: Vec::new(), sources: Vec::new(), skip_plugins: None, unloaded_kinds: false };
+    let mut cx = Cx {
+        diags: Vec::new(),
+        sources: Vec::new(),
+        skip_plugins: None,
+        unloaded_kinds: false,
+        dir: dir.map(std::path::Path::to_path_buf),
+        profiles: HashMap::new(),
+        profile_layers: Vec::new(),
+    };
     load_plugins(&tree, &mut registry, plugins, &mut cx);
     let model = lower(&tree, &registry, &mut cx);
     diags.append(&mut cx.diags);
@@ -84,6 +99,12 @@ struct Cx {
     skip_plugins: Option<String>,
     /// A component of an unloaded plugin kind was seen: no model can be built.
     unloaded_kinds: bool,
+    /// The folder of the file, for `file="…"` values.
+    dir: Option<std::path::PathBuf>,
+    /// The `profile` statements, by name, with where each name stands.
+    profiles: HashMap<String, (Option<profile::Profile>, Span)>,
+    /// The layers with `E=PROFILE`, by their statement's source.
+    profile_layers: Vec<(SourceId, profile::Pending)>,
 }
 
 impl Cx {
@@ -183,6 +204,7 @@ fn lower(tree: &SyntaxTree, registry: &Registry, cx: &mut Cx) -> Option<ir::Mode
                 StmtKind::Plugin { .. } => {}
                 StmtKind::Compare { .. } => compares.push(s),
                 StmtKind::Transfer { .. } | StmtKind::Limit { .. } => level_stmts.push(s),
+                StmtKind::Profile { .. } => profile::lower_profile(s, cx),
                 other => cx.push(outside_track(other, s.span)),
             },
         }
@@ -329,7 +351,7 @@ fn outside_track(kind: &StmtKind, span: Span) -> Diagnostic {
         StmtKind::Spectrum { .. } => "`spectrum`".into(),
         StmtKind::Roughness { .. } => "`roughness`".into(),
         StmtKind::Cost { .. } => "`cost`".into(),
-        StmtKind::Choose { .. } => "`choose`".into(),
+        StmtKind::Choose { .. } | StmtKind::ChooseAs { .. } => "`choose`".into(),
         _ => "this statement".into(),
     };
     Diagnostic::new(Code::Structure, span, format!("{what} stands outside a track"))
@@ -1264,7 +1286,8 @@ fn lower_track(
                 }
                 let owner = format!("`{} {}`", kind.text, name.text);
                 let at = kind.span.join(name.span);
-                let v = validate(schema, params, &owner, at, &[], None, cx);
+                let (params, pending) = profile::layer_params(&kind.text, params, cx);
+                let v = validate(schema, &params, &owner, at, &[], None, cx);
                 // Spread needed?
                 let needs = match &schema.needs_spread {
                     NeedsSpread::Never => false,
@@ -1292,6 +1315,9 @@ fn lower_track(
                     continue;
                 };
                 let src = cx.source(s.span);
+                if let Some(p) = pending {
+                    cx.profile_layers.push((src, p));
+                }
                 comp_values.push((v, schema, at));
                 components.push((
                     ir::Component { name: name.text.clone(), source: src, node: 0, kind: ck },
@@ -1305,7 +1331,8 @@ fn lower_track(
             StmtKind::Spectrum { .. }
             | StmtKind::Roughness { .. }
             | StmtKind::Cost { .. }
-            | StmtKind::Choose { .. } => {}
+            | StmtKind::Choose { .. }
+            | StmtKind::ChooseAs { .. } => {}
             StmtKind::Compare { .. } => {
                 cx.push(
                     Diagnostic::new(Code::Structure, s.span, "`compare` stands inside a track")
@@ -1314,7 +1341,11 @@ fn lower_track(
                 );
                 ok = false;
             }
-            StmtKind::Plugin { .. } | StmtKind::Version { .. } | StmtKind::Transfer { .. } | StmtKind::Limit { .. } => {
+            StmtKind::Plugin { .. }
+            | StmtKind::Version { .. }
+            | StmtKind::Transfer { .. }
+            | StmtKind::Limit { .. }
+            | StmtKind::Profile { .. } => {
                 cx.push(
                     Diagnostic::new(
                         Code::Structure,
@@ -1400,6 +1431,8 @@ fn lower_track(
         let span = bspan.or(gspan).unwrap_or(header_span);
         ok &= check_bands_cover(&grid, &bands, span, gspan, cx);
     }
+
+    ok &= profile::resolve(&mut components, spread.as_ref(), cx);
 
     // Nodes.
     let mut nodes: Vec<Option<String>> = vec![None];
@@ -1769,6 +1802,19 @@ fn lower_sweeps(
         touched.dedup();
         for ci in touched {
             let (values, schema, at) = &comp_values[ci];
+            let src = variant.components[ci].source;
+            if cx.profile_layers.iter().any(|(s, _)| *s == src) {
+                cx.push(
+                    Diagnostic::new(
+                        Code::Structure,
+                        span,
+                        format!("`{}` takes its E from a `profile`: it cannot be swept", variant.components[ci].name),
+                    )
+                    .with_label("profiled layer")
+                    .with_help("sweep a layer with a plain `E=…`, or write one track per value"),
+                );
+                return Some(None);
+            }
             let mut v = values.clone();
             for (a, &x) in axes.iter().zip(&point) {
                 if a.component == ci {
@@ -1858,6 +1904,7 @@ fn build_kind(schema: &KindSchema, v: &Values, cx: &mut Cx, at: Span) -> Option<
                 e,
                 damping,
                 sublayers: g("sublayers").unwrap_or(1.0) as u32,
+                slice_e: None,
             }
         }
         "rock" => {

@@ -397,6 +397,12 @@ impl<'s> Formatter<'s> {
                 v.extend(values.iter().map(|b| format!("{}={}", quantity_text(&b.band), quantity_text(&b.value))));
                 v
             }
+            StmtKind::Profile { name, values, options } => {
+                let mut v = vec!["profile".into(), name.text.clone()];
+                v.extend(ordered(options, None));
+                v.extend(values.iter().map(|b| format!("{}={}", quantity_text(&b.band), quantity_text(&b.value))));
+                v
+            }
             StmtKind::Spectrum { target, values, options } | StmtKind::Roughness { target, values, options } => {
                 let kw = if matches!(s.kind, StmtKind::Spectrum { .. }) { "spectrum" } else { "roughness" };
                 let mut v = vec![kw.to_string(), target.text.clone()];
@@ -410,6 +416,15 @@ impl<'s> Formatter<'s> {
                     Value::Quantity(q) => quantity_text(q),
                     Value::Name(i) | Value::Str(i) => i.text.clone(),
                 }));
+                v
+            }
+            StmtKind::ChooseAs { component, kind, params, cost } => {
+                let mut v = vec!["choose".into(), component.text.clone(), "as".into(), kind.text.clone()];
+                v.extend(ordered(params, reg.get(&kind.text)));
+                if let Some(cost) = cost {
+                    v.push("cost".into());
+                    v.extend(ordered(cost, Some(&crate::registry::cost_schema())));
+                }
                 v
             }
             StmtKind::Cost { target, options } => {

@@ -53,6 +53,25 @@ pub struct Choice {
     pub replace: bool,
     /// The `choose` statement itself (removed from every variant).
     pub source: SourceId,
+    /// For whole-component alternatives (`choose NAME as KIND …`): `parameter`
+    /// is the component's name, `values_text` the statements written in place
+    /// of the component statement `target` (the first is the one written),
+    /// `values` their indices; this has the rest.
+    pub alternatives: Option<Alternatives>,
+}
+
+/// The edits of whole-component alternatives besides the component statement.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Alternatives {
+    /// The further `choose NAME as …` statements (removed from every variant).
+    pub also: Vec<SourceId>,
+    /// Per alternative, the `cost NAME …` statement to write (`None`: keep the
+    /// component's `cost` as written).
+    pub costs: Vec<Option<String>>,
+    /// The component's `cost` statement (replaced) or, when it has none, the
+    /// end of the component statement (a `cost` line is added there).
+    pub cost_target: SourceId,
+    pub cost_replace: bool,
 }
 
 /// `cost COMPONENT per_m=…` or `per_m3=… width=…`: what a component costs per
@@ -317,7 +336,9 @@ pub enum ComponentKind {
     /// Resilient mat: spring–mass–spring (eq. 1).
     Mat { thickness: f64, stiffness: Stiffness, mass: MatMass, damping: f64 },
     /// Geolayer, a 1-D wave-equation rod (eq. 3), split in `sublayers` slices.
-    Layer { thickness: f64, rho: f64, e: f64, damping: f64, sublayers: u32 },
+    /// `slice_e`: Young's modulus of each slice, top down (`sublayers` values),
+    /// from an `E=PROFILE`; `None` when every slice has `e`.
+    Layer { thickness: f64, rho: f64, e: f64, damping: f64, sublayers: u32, slice_e: Option<Vec<f64>> },
     /// The tunnel floor that ends the chain.
     Rock { rho: f64, cp: f64, coupling: Coupling },
     /// A component kind provided by a plugin.

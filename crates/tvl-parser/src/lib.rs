@@ -17,15 +17,26 @@ pub mod render;
 pub mod syntax;
 pub mod units;
 
-pub use check::{check, Checked, PluginHost, Plugins, MAX_GRID_POINTS};
+pub use check::{check, check_in, Checked, PluginHost, Plugins, MAX_GRID_POINTS};
 pub use diagnostic::{Code, Diagnostic, Severity, Span};
 pub use registry::Registry;
 
 /// Check text that may not be UTF-8: invalid bytes are one `tvl::syntax`
 /// diagnostic at the first bad byte (the text is then checked no further).
 pub fn check_bytes(bytes: &[u8], registry: &Registry, plugins: Plugins<'_>) -> (String, Checked) {
+    check_bytes_in(bytes, registry, plugins, None)
+}
+
+/// [`check_bytes`] for a file in folder `dir` (`file="…"` values are read
+/// relative to it; see [`check_in`]).
+pub fn check_bytes_in(
+    bytes: &[u8],
+    registry: &Registry,
+    plugins: Plugins<'_>,
+    dir: Option<&std::path::Path>,
+) -> (String, Checked) {
     match std::str::from_utf8(bytes) {
-        Ok(s) => (s.to_string(), check(s, registry, plugins)),
+        Ok(s) => (s.to_string(), check_in(s, registry, plugins, dir)),
         Err(e) => {
             let at = e.valid_up_to();
             let text = String::from_utf8_lossy(bytes).into_owned();

@@ -65,21 +65,86 @@ pub struct RangeAst {
 
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum StmtKind {
-    Version { number: Ident },
-    Frequency { range: RangeAst, options: Vec<Opt> },
-    Bands { kind: Ident, range: RangeAst },
-    Plugin { path: Ident },
-    Spread { options: Vec<Opt> },
-    Load { target: Ident, amplitude: Quantity, options: Vec<Opt> },
-    Compare { tracks: Vec<Ident>, reference: Ident },
-    Sweep { component: Ident, param: Ident, range: RangeAst, options: Vec<Opt> },
-    Component { kind: Ident, name: Ident, params: Vec<Opt> },
-    Transfer { name: Ident, values: Vec<BandValue>, options: Vec<Opt> },
-    Limit { level: Quantity, options: Vec<Opt> },
-    Spectrum { target: Ident, values: Vec<BandValue>, options: Vec<Opt> },
-    Roughness { target: Ident, values: Vec<BandValue>, options: Vec<Opt> },
-    Cost { target: Ident, options: Vec<Opt> },
-    Choose { component: Ident, param: Ident, values: Vec<Value> },
+    Version {
+        number: Ident,
+    },
+    Frequency {
+        range: RangeAst,
+        options: Vec<Opt>,
+    },
+    Bands {
+        kind: Ident,
+        range: RangeAst,
+    },
+    Plugin {
+        path: Ident,
+    },
+    Spread {
+        options: Vec<Opt>,
+    },
+    Load {
+        target: Ident,
+        amplitude: Quantity,
+        options: Vec<Opt>,
+    },
+    Compare {
+        tracks: Vec<Ident>,
+        reference: Ident,
+    },
+    Sweep {
+        component: Ident,
+        param: Ident,
+        range: RangeAst,
+        options: Vec<Opt>,
+    },
+    Component {
+        kind: Ident,
+        name: Ident,
+        params: Vec<Opt>,
+    },
+    Transfer {
+        name: Ident,
+        values: Vec<BandValue>,
+        options: Vec<Opt>,
+    },
+    Limit {
+        level: Quantity,
+        options: Vec<Opt>,
+    },
+    Spectrum {
+        target: Ident,
+        values: Vec<BandValue>,
+        options: Vec<Opt>,
+    },
+    Roughness {
+        target: Ident,
+        values: Vec<BandValue>,
+        options: Vec<Opt>,
+    },
+    Cost {
+        target: Ident,
+        options: Vec<Opt>,
+    },
+    Choose {
+        component: Ident,
+        param: Ident,
+        values: Vec<Value>,
+    },
+    /// `choose COMPONENT as KIND key=value … [cost key=value …]`: a
+    /// whole-component alternative (and its own cost, if given).
+    ChooseAs {
+        component: Ident,
+        kind: Ident,
+        params: Vec<Opt>,
+        cost: Option<Vec<Opt>>,
+    },
+    /// `profile NAME table 0m=120MPa …` or `profile NAME law E_ref=… …`: Young's
+    /// modulus against depth, for a layer's `E=NAME`.
+    Profile {
+        name: Ident,
+        values: Vec<BandValue>,
+        options: Vec<Opt>,
+    },
 }
 
 /// `20Hz=-5dB`: a value for the third-octave band of that nominal centre.
@@ -211,7 +276,7 @@ fn in_comment_at(bytes: &[u8], from: usize, pos: usize) -> bool {
 }
 
 /// The statement keywords, which choose the rule a line is parsed with.
-pub const KEYWORDS: [&str; 16] = [
+pub const KEYWORDS: [&str; 17] = [
     "tvl",
     "frequency",
     "bands",
@@ -228,6 +293,7 @@ pub const KEYWORDS: [&str; 16] = [
     "roughness",
     "cost",
     "choose",
+    "profile",
 ];
 
 /// Parse a whole file.
@@ -267,6 +333,7 @@ pub fn parse(source: &str) -> (SyntaxTree, Vec<Diagnostic>) {
             "roughness" => Rule::roughness_line,
             "cost" => Rule::cost_line,
             "choose" => Rule::choose_line,
+            "profile" => Rule::profile_line,
             _ => Rule::component_line,
         };
         match LineParser::parse(rule, text) {
@@ -401,7 +468,9 @@ fn names_in(stmt: &Stmt) -> Vec<(&Ident, &'static str)> {
         StmtKind::Spectrum { target, .. } | StmtKind::Roughness { target, .. } | StmtKind::Cost { target, .. } => {
             vec![(target, "a component")]
         }
-        StmtKind::Choose { component, .. } => vec![(component, "a component")],
+        StmtKind::Choose { component, .. } | StmtKind::ChooseAs { component, .. } => {
+            vec![(component, "a component")]
+        }
         StmtKind::Compare { tracks, reference } => {
             tracks.iter().chain(std::iter::once(reference)).map(|t| (t, "a track")).collect()
         }
@@ -566,7 +635,26 @@ fn build_stmt(p: Pair<Rule>, base: usize) -> Stmt {
             values: band_values(&inner, base),
             options: options(inner.iter().cloned(), base),
         },
+        Rule::profile => StmtKind::Profile {
+            name: idents[0].clone(),
+            values: band_values(&inner, base),
+            options: options(inner.iter().cloned(), base),
+        },
         Rule::cost => StmtKind::Cost { target: idents[0].clone(), options: options(inner.iter().cloned(), base) },
+        Rule::choose if find(Rule::choose_as).is_some() => {
+            let alt: Vec<Pair<Rule>> = find(Rule::choose_as).expect("checked").into_inner().collect();
+            let at_cost = alt.iter().position(|q| q.as_rule() == Rule::kw_cost);
+            let (params, cost) = match at_cost {
+                Some(i) => (&alt[..i], Some(options(alt[i..].iter().cloned(), base))),
+                None => (&alt[..], None),
+            };
+            StmtKind::ChooseAs {
+                component: idents[0].clone(),
+                kind: ident(alt.iter().find(|q| q.as_rule() == Rule::ident).expect("grammar"), base),
+                params: options(params.iter().cloned(), base),
+                cost,
+            }
+        }
         Rule::choose => StmtKind::Choose {
             component: idents[0].clone(),
             param: idents[1].clone(),
@@ -783,6 +871,9 @@ fn syntax_help(
         Rule::sweep_line => "write `sweep COMPONENT.PARAM FROM..TO steps=N [log]`",
         Rule::transfer_line => "write `transfer NAME method=empirical 20Hz=-40dB 25Hz=-39dB …` (one BAND=LEVEL per band)",
         Rule::limit_line => "write `limit 32dBA transfer=NAME`",
+        Rule::profile_line => {
+            "write `profile NAME table 0m=120MPa 0.5m=160MPa …` or `profile NAME law E_ref=100MPa p_ref=100kPa n=0.5`"
+        }
         Rule::cost_line => "write `cost COMPONENT per_m=450` or `cost COMPONENT per_m3=35 width=4.5m`",
         Rule::choose_line => "write `choose COMPONENT.PARAM VALUE VALUE …`, e.g. `choose fill.thickness 0.8m 1.2m 1.6m`",
         Rule::spectrum_line => "write `spectrum COMPONENT 20Hz=1.2kN 25Hz=1.1kN …` (one BAND=FORCE per band)",

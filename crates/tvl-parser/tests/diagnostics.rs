@@ -5,10 +5,16 @@
 
 use tvl_parser::diagnostic::line_column;
 use tvl_parser::render::{self, Style};
-use tvl_parser::{check_bytes, Plugins, Registry};
+use tvl_parser::{check_bytes_in, Plugins, Registry};
+
+/// Fixtures may read CSV files beside them (`file="…"`); only `.tvl` files
+/// are fixtures.
+fn fixture_dir() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures")
+}
 
 fn render_fixture(name: &str, bytes: &[u8]) -> String {
-    let (text, checked) = check_bytes(bytes, &Registry::builtin(), Plugins::Unsupported);
+    let (text, checked) = check_bytes_in(bytes, &Registry::builtin(), Plugins::Unsupported, Some(&fixture_dir()));
     let mut out = String::new();
     out.push_str("── source ──\n");
     for (i, line) in text.lines().enumerate() {
@@ -31,7 +37,7 @@ fn bad_inputs() {
     insta::glob!("fixtures/*.tvl", |path| {
         let bytes = std::fs::read(path).unwrap();
         let name = path.file_name().unwrap().to_string_lossy().to_string();
-        let (_, checked) = check_bytes(&bytes, &Registry::builtin(), Plugins::Unsupported);
+        let (_, checked) = check_bytes_in(&bytes, &Registry::builtin(), Plugins::Unsupported, Some(&fixture_dir()));
         // A fixture whose name starts with `warn-` must check without errors;
         // every other fixture is a bad input and must produce at least one error.
         if name.starts_with("warn-") {
@@ -64,7 +70,8 @@ fn examples_check_clean() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "tvl") {
             let bytes = std::fs::read(&path).unwrap();
-            let (_, checked) = check_bytes(&bytes, &Registry::builtin(), Plugins::Unsupported);
+            let (_, checked) =
+                check_bytes_in(&bytes, &Registry::builtin(), Plugins::Unsupported, Some(std::path::Path::new(dir)));
             let errs: Vec<_> = checked.diagnostics.iter().filter(|d| d.is_error()).collect();
             if path.file_name().unwrap().to_string_lossy().contains("plugin") {
                 continue;

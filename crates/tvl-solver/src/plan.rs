@@ -159,59 +159,69 @@ impl Plan {
                     mats.push(MatLink { top: c.node, ki, mass: m });
                     elements.push(place(Element::Mat { ki, mass: m }));
                 }
-                ComponentKind::Layer { thickness, rho, e, damping, sublayers } => {
-                    let z0 = top_depth.ok_or_else(|| needs_spread(c.source))?;
-                    let ns = (*sublayers).max(1) as usize;
-                    let h = thickness / ns as f64;
-                    let rod = Rod::new(h, *rho, *e, *damping);
-                    if let Some(sp) = track.spread.filter(|s| s.shape == SpreadShape::Cone) {
-                        // Exact frustums: the group's areas are the areas at the
-                        // nodes, its off-diagonal area √(A₁A₂), and the static
-                        // terms ±E*π r tanθ cancel at inner nodes, leaving one at
-                        // the top and one at the bottom (folded into diag0 below).
-                        let (tan, e_star) = (sp.angle.tan(), damped(*e, *damping));
+                ComponentKind::Layer { thickness, rho, e, damping, sublayers, slice_e } => {
+                    let z_layer = top_depth.ok_or_else(|| needs_spread(c.source))?;
+                    let n_all = (*sublayers).max(1) as usize;
+                    let h = thickness / n_all as f64;
+                    // One group of equal slices of one material; with a profile
+                    // (`slice_e`), one group per slice, each with its own E.
+                    let groups: Vec<(usize, usize, f64)> = match slice_e {
+                        Some(es) if es.len() == n_all => (0..n_all).map(|i| (i, 1, es[i])).collect(),
+                        _ => vec![(0, n_all, *e)],
+                    };
+                    for (first, ns, e) in groups {
+                        let z0 = z_layer + first as f64 * h;
+                        let top = c.node + first;
+                        let rod = Rod::new(h, *rho, e, *damping);
+                        if let Some(sp) = track.spread.filter(|s| s.shape == SpreadShape::Cone) {
+                            // Exact frustums: the group's areas are the areas at the
+                            // nodes, its off-diagonal area √(A₁A₂), and the static
+                            // terms ±E*π r tanθ cancel at inner nodes, leaving one at
+                            // the top and one at the bottom (folded into diag0 below).
+                            let (tan, e_star) = (sp.angle.tan(), damped(e, *damping));
+                            let mut slice_area = Vec::with_capacity(ns);
+                            let mut node_area = vec![0.0; ns + 1];
+                            for i in 0..ns {
+                                let r1 = sp.radius_at(z0 + i as f64 * h);
+                                let r2 = sp.radius_at(z0 + (i + 1) as f64 * h);
+                                let frustum = Frustum::new(r1, r2, tan, e_star);
+                                slice_area.push(frustum.mean_area);
+                                node_area[i] += frustum.top_area;
+                                node_area[i + 1] += frustum.bottom_area;
+                                if i == 0 {
+                                    frustum_terms.push((top, frustum.top_term));
+                                }
+                                if i + 1 == ns {
+                                    frustum_terms.push((top + ns, -frustum.bottom_term));
+                                }
+                                elements.push(PlacedElement {
+                                    top: top + i,
+                                    element: Element::Frustum { rod, frustum },
+                                    component: ci,
+                                    source: c.source,
+                                });
+                            }
+                            layers.push(LayerGroup { top, rod, slice_area, node_area });
+                            continue;
+                        }
                         let mut slice_area = Vec::with_capacity(ns);
-                        let mut node_area = vec![0.0; ns + 1];
                         for i in 0..ns {
-                            let r1 = sp.radius_at(z0 + i as f64 * h);
-                            let r2 = sp.radius_at(z0 + (i + 1) as f64 * h);
-                            let frustum = Frustum::new(r1, r2, tan, e_star);
-                            slice_area.push(frustum.mean_area);
-                            node_area[i] += frustum.top_area;
-                            node_area[i + 1] += frustum.bottom_area;
-                            if i == 0 {
-                                frustum_terms.push((c.node, frustum.top_term));
-                            }
-                            if i + 1 == ns {
-                                frustum_terms.push((c.node + ns, -frustum.bottom_term));
-                            }
+                            let a = area_at(Some(z0 + (i as f64 + 0.5) * h)).ok_or_else(|| needs_spread(c.source))?;
+                            slice_area.push(a);
                             elements.push(PlacedElement {
-                                top: c.node + i,
-                                element: Element::Frustum { rod, frustum },
+                                top: top + i,
+                                element: Element::Layer { rod, area: a },
                                 component: ci,
                                 source: c.source,
                             });
                         }
-                        layers.push(LayerGroup { top: c.node, rod, slice_area, node_area });
-                        continue;
+                        let mut node_area = vec![0.0; ns + 1];
+                        for (i, a) in slice_area.iter().enumerate() {
+                            node_area[i] += a;
+                            node_area[i + 1] += a;
+                        }
+                        layers.push(LayerGroup { top, rod, slice_area, node_area });
                     }
-                    let mut slice_area = Vec::with_capacity(ns);
-                    for i in 0..ns {
-                        let a = area_at(Some(z0 + (i as f64 + 0.5) * h)).ok_or_else(|| needs_spread(c.source))?;
-                        slice_area.push(a);
-                        elements.push(PlacedElement {
-                            top: c.node + i,
-                            element: Element::Layer { rod, area: a },
-                            component: ci,
-                            source: c.source,
-                        });
-                    }
-                    let mut node_area = vec![0.0; ns + 1];
-                    for (i, a) in slice_area.iter().enumerate() {
-                        node_area[i] += a;
-                        node_area[i + 1] += a;
-                    }
-                    layers.push(LayerGroup { top: c.node, rod, slice_area, node_area });
                 }
                 ComponentKind::Rock { rho, cp, coupling } => rock = Some((c.source, *rho, *cp, *coupling)),
                 ComponentKind::External(x) => {

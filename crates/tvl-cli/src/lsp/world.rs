@@ -5,7 +5,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use lsp_types::Uri;
-use tvl_parser::{check, Checked, Plugins, Registry};
+use tvl_parser::{check_in, Checked, Plugins, Registry};
 
 use super::line_index::{Encoding, LineIndex};
 use crate::plugins;
@@ -49,15 +49,18 @@ impl World {
 
     /// Store a document's new text and check it.
     pub fn update(&mut self, uri: Uri, version: i32, text: String) -> &Document {
+        // `file="…"` values are read beside a saved document.
+        let dir = file_path(&uri).and_then(|p| p.parent().map(Path::to_path_buf));
+        let dir = dir.as_deref();
         let checked = if self.load_plugins {
             // The same host as `tvl check`: paths relative to the file, then
             // along TVL_PLUGIN_PATH. An untitled document resolves from the
             // server's working folder.
             let base = file_path(&uri).and_then(|p| p.parent().map(Path::to_path_buf)).unwrap_or_default();
             let mut host = plugins::FileHost { base, verbose: false };
-            check(&text, &self.registry, Plugins::Load(&mut host))
+            check_in(&text, &self.registry, Plugins::Load(&mut host), dir)
         } else {
-            check(&text, &self.registry, Plugins::Skip { reason: SKIP_REASON })
+            check_in(&text, &self.registry, Plugins::Skip { reason: SKIP_REASON }, dir)
         };
         let index = LineIndex::new(&text, self.encoding);
         self.documents.insert(uri.clone(), Document { text, version, index, checked });

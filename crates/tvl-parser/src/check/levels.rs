@@ -7,7 +7,7 @@ use super::{
 use crate::diagnostic::{Code, Diagnostic, Span};
 use crate::ir::{self, Bands};
 use crate::registry::{cost_schema, roughness_schema, transfer_schema, ParamType, Registry};
-use crate::syntax::{Ident, Item, Quantity, Stmt, StmtKind, TrackBlock, Value};
+use crate::syntax::{BandValue, Ident, Item, Quantity, Stmt, StmtKind, TrackBlock, Value};
 use crate::units::{self, Dimension};
 
 /// Lower every `transfer` and the `limit` statement. `tracks` is given when all
@@ -38,17 +38,17 @@ pub(super) fn lower_levels(
             continue;
         }
         let owner = format!("`transfer {}`", name.text);
-        let v = validate(&schema, options, &owner, s.span, &[], None, cx);
-        let mut ok = v.complete;
+        let mut read = banded(values, options, &owner, cx);
+        let mut pending = std::mem::take(&mut read.pending);
+        let v = validate(&schema, &read.rest, &owner, s.span, &[], None, cx);
+        let mut ok = v.complete && read.ok;
         let mut bands: Vec<(i32, f64, Span)> = Vec::new();
-        for bv in values {
+        for (bv, at) in &read.values {
+            let mark = cx.diags.len();
             let n = band_of(&bv.band, cx);
             let level = level_of(&bv.value, &["dB"], "a transfer", "20Hz=-40dB", cx);
-            let (Some(n), Some(level)) = (n, level) else {
-                ok = false;
-                continue;
-            };
-            if let Some((_, _, first)) = bands.iter().find(|(b, ..)| *b == n) {
+            let dup = n.and_then(|n| bands.iter().find(|(b, ..)| *b == n)).map(|b| b.2);
+            if let (Some(n), Some(first)) = (n, dup) {
                 cx.push(
                     Diagnostic::new(
                         Code::DuplicateParam,
@@ -56,15 +56,23 @@ pub(super) fn lower_levels(
                         format!("the {} Hz band is given twice", short(Bands::nominal(n))),
                     )
                     .with_label("again here")
-                    .with_related(*first, "first given here")
+                    .with_related(first, "first given here")
                     .with_help("give each band once"),
                 );
+            }
+            from_file(cx, mark, at, bv.span, &mut pending);
+            if dup.is_some() {
                 ok = false;
                 continue;
             }
+            let (Some(n), Some(level)) = (n, level) else {
+                ok = false;
+                continue;
+            };
             bands.push((n, level, bv.span));
         }
-        if values.is_empty() {
+        cx.diags.extend(pending.into_iter().map(|p| p.1));
+        if read.values.is_empty() && read.ok {
             cx.push(
                 Diagnostic::new(Code::MissingParam, s.span, format!("{owner} gives no band values"))
                     .with_label("no `BAND=LEVEL`")
@@ -318,10 +326,12 @@ pub(super) fn lower_excitations(
             }
             first = Some(s.span);
             let owner = format!("`{kw} {}`", target.text);
-            let mut ok = true;
+            let mut read = banded(values, options, &owner, cx);
+            let mut pending = std::mem::take(&mut read.pending);
+            let mut ok = read.ok;
             let (mut wheel_mass, mut contact) = (0.0, 0.0);
             if is_force {
-                for o in options {
+                for o in &read.rest {
                     cx.push(
                         Diagnostic::new(
                             Code::UnknownParam,
@@ -329,18 +339,19 @@ pub(super) fn lower_excitations(
                             format!("{owner} has no parameter `{}`", o.key.text),
                         )
                         .with_label("unknown parameter")
-                        .with_help("`spectrum` takes only BAND=FORCE pairs, e.g. `20Hz=1.2kN`"),
+                        .with_help("`spectrum` takes only BAND=FORCE pairs, e.g. `20Hz=1.2kN`, and `file=\"….csv\"`"),
                     );
                     ok = false;
                 }
             } else {
-                let v = validate(&schema, options, &owner, s.span, &[], None, cx);
+                let v = validate(&schema, &read.rest, &owner, s.span, &[], None, cx);
                 ok &= v.complete;
                 wheel_mass = v.get(&schema, "wheel_mass").unwrap_or(0.0);
                 contact = v.get(&schema, "contact").unwrap_or(0.0);
             }
             let mut bands: Vec<(i32, f64, Span)> = Vec::new();
-            for bv in values {
+            for (bv, at) in &read.values {
+                let mark = cx.diags.len();
                 let n = band_of(&bv.band, cx);
                 let value = if is_force {
                     force_of(&bv.value, cx)
@@ -349,11 +360,8 @@ pub(super) fn lower_excitations(
                     level_of(&bv.value, &["dB"], "the roughness (dB re 1 µm)", "20Hz=10dB", cx)
                         .map(|l| 1e-6 * 10f64.powf(l / 20.0))
                 };
-                let (Some(n), Some(value)) = (n, value) else {
-                    ok = false;
-                    continue;
-                };
-                if let Some((_, _, f)) = bands.iter().find(|(b, ..)| *b == n) {
+                let dup = n.and_then(|n| bands.iter().find(|(b, ..)| *b == n)).map(|b| b.2);
+                if let (Some(n), Some(f)) = (n, dup) {
                     cx.push(
                         Diagnostic::new(
                             Code::DuplicateParam,
@@ -361,14 +369,18 @@ pub(super) fn lower_excitations(
                             format!("the {} Hz band is given twice", short(Bands::nominal(n))),
                         )
                         .with_label("again here")
-                        .with_related(*f, "first given here")
+                        .with_related(f, "first given here")
                         .with_help("give each band once"),
                     );
+                }
+                from_file(cx, mark, at, bv.span, &mut pending);
+                let (Some(n), Some(value), None) = (n, value, dup) else {
                     ok = false;
                     continue;
-                }
+                };
                 bands.push((n, value, bv.span));
             }
+            cx.diags.extend(pending.into_iter().map(|p| p.1));
             let Some(tracks) = tracks else { continue };
             let track = &tracks[ti];
             let Some(ci) = track.components.iter().position(|c| c.name == target.text) else {
@@ -672,6 +684,201 @@ pub(super) fn lower_choices(
                 target,
                 replace,
                 source,
+                alternatives: None,
+            });
+        }
+    }
+    out.extend(lower_alternatives(blocks, registry, tracks, cx));
+    out
+}
+
+/// The text of `key=value` options, as a statement would write them.
+fn opts_text(opts: &[crate::syntax::Opt]) -> String {
+    opts.iter()
+        .map(|o| match &o.value {
+            None => o.key.text.clone(),
+            Some(Value::Str(v)) => format!("{}=\"{}\"", o.key.text, v.text),
+            Some(v) => format!("{}={}", o.key.text, value_text(v)),
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// A component's alternatives: its name, each alternative's statement text and
+/// own `cost` statement, and the statements (the component's, then each
+/// `choose … as`).
+type AltGroup = (String, Vec<(String, Option<String>)>, Vec<Span>);
+
+/// Lower every `choose COMPONENT as KIND key=value … [cost …]` of the track
+/// blocks: per component, one choice among the component as written and its
+/// alternatives (in file order).
+fn lower_alternatives(
+    blocks: &[&TrackBlock],
+    registry: &Registry,
+    tracks: Option<&[ir::Track]>,
+    cx: &mut Cx,
+) -> Vec<ir::Choice> {
+    let cost_schema = cost_schema();
+    let mut out = Vec::new();
+    for (ti, block) in blocks.iter().enumerate() {
+        let stmts: Vec<&Stmt> = block
+            .body
+            .iter()
+            .filter_map(|i| match i {
+                Item::Stmt(s) => Some(s),
+                _ => None,
+            })
+            .collect();
+        // Component name → (the alternatives' texts and costs, their statements).
+        let mut groups: Vec<AltGroup> = Vec::new();
+        let mut ok = true;
+        for s in &stmts {
+            let StmtKind::ChooseAs { component, kind, params, cost } = &s.kind else { continue };
+            let Some(comp) = stmts.iter().find_map(|c| match &c.kind {
+                StmtKind::Component { kind, name, params } if name.text == component.text => {
+                    Some((kind, params, c.span))
+                }
+                _ => None,
+            }) else {
+                if block.broken_names.contains(&component.text) {
+                    ok = false;
+                    continue;
+                }
+                let names = stmts.iter().filter_map(|c| match &c.kind {
+                    StmtKind::Component { name, .. } => Some(name.text.as_str()),
+                    _ => None,
+                });
+                let help = closest(&component.text, names)
+                    .map(|c| format!("did you mean `{c}`?"))
+                    .unwrap_or_else(|| "name a component of this track: its statement is the first alternative".into());
+                cx.push(
+                    Diagnostic::new(
+                        Code::UnknownName,
+                        component.span,
+                        format!("no component `{}` in this track", component.text),
+                    )
+                    .with_label("unknown component")
+                    .with_help(help),
+                );
+                ok = false;
+                continue;
+            };
+            if let Some(p) = stmts.iter().find_map(|c| match &c.kind {
+                StmtKind::Choose { component: pc, param, .. } if pc.text == component.text => Some((param, c.span)),
+                _ => None,
+            }) {
+                cx.push(
+                    Diagnostic::new(
+                        Code::ConflictingParams,
+                        s.span,
+                        format!(
+                            "`{}` has `choose {}.{}`: choose its parameters or whole alternatives, not both",
+                            component.text, component.text, p.0.text
+                        ),
+                    )
+                    .with_label("whole alternative")
+                    .with_related(p.1, "a parameter choice here")
+                    .with_help("write each value of the parameter as its own alternative, `choose NAME as KIND …`"),
+                );
+                ok = false;
+                continue;
+            }
+            let Some(schema) = registry.get(&kind.text) else {
+                if cx.skip_plugins.is_some() {
+                    ok = false;
+                    continue;
+                }
+                let help = match closest(&kind.text, registry.kind_names()) {
+                    Some(c) => format!("did you mean `{c}`?"),
+                    None => format!("the kinds are {}", list(registry.kind_names().collect())),
+                };
+                cx.push(
+                    Diagnostic::new(Code::UnknownKind, kind.span, format!("unknown component kind `{}`", kind.text))
+                        .with_label("unknown kind")
+                        .with_help(help),
+                );
+                ok = false;
+                continue;
+            };
+            let owner = format!("`choose {} as {}`", component.text, kind.text);
+            let at = kind.span.join(component.span);
+            let v = validate(schema, params, &owner, at, &[], None, cx);
+            if !v.complete {
+                ok = false;
+                continue;
+            }
+            let Some(ck) = super::build_kind(schema, &v, cx, at) else {
+                ok = false;
+                continue;
+            };
+            let cost_text = match cost {
+                None => None,
+                Some(opts) => {
+                    let cv = validate(&cost_schema, opts, &format!("the cost of {owner}"), s.span, &[], None, cx);
+                    if !cv.complete {
+                        ok = false;
+                        continue;
+                    }
+                    if cv.get(&cost_schema, "per_m").is_none() && ck.thickness() <= 0.0 {
+                        cx.push(
+                            Diagnostic::new(
+                                Code::Structure,
+                                s.span,
+                                format!("{owner}: `per_m3` needs a component with a thickness"),
+                            )
+                            .with_label("no thickness")
+                            .with_help("this alternative has no volume: give its cost `per_m=…`"),
+                        );
+                        ok = false;
+                        continue;
+                    }
+                    Some(format!("cost {} {}", component.text, opts_text(opts)))
+                }
+            };
+            let text = format!("{} {} {}", kind.text, component.text, opts_text(params)).trim_end().to_string();
+            match groups.iter_mut().find(|g| g.0 == component.text) {
+                Some(g) => {
+                    g.1.push((text, cost_text));
+                    g.2.push(s.span);
+                }
+                None => {
+                    let written =
+                        format!("{} {} {}", comp.0.text, component.text, opts_text(comp.1)).trim_end().to_string();
+                    groups.push((
+                        component.text.clone(),
+                        vec![(written, None), (text, cost_text)],
+                        vec![comp.2, s.span],
+                    ));
+                }
+            }
+        }
+        if !ok || tracks.is_none() {
+            continue;
+        }
+        for (name, alts, spans) in groups {
+            let (cost_span, cost_replace) =
+                match stmts.iter().find(|c| matches!(&c.kind, StmtKind::Cost { target, .. } if target.text == name)) {
+                    Some(c) => (c.span, true),
+                    None => (Span::new(spans[0].end, spans[0].end), false),
+                };
+            let target = cx.source(spans[0]);
+            let source = cx.source(spans[1]);
+            let also = spans[2..].iter().map(|&sp| cx.source(sp)).collect();
+            let cost_target = cx.source(cost_span);
+            out.push(ir::Choice {
+                track: ti,
+                parameter: name,
+                values: (0..alts.len()).map(|i| i as f64).collect(),
+                values_text: alts.iter().map(|a| a.0.clone()).collect(),
+                target,
+                replace: true,
+                source,
+                alternatives: Some(ir::Alternatives {
+                    also,
+                    costs: alts.into_iter().map(|a| a.1).collect(),
+                    cost_target,
+                    cost_replace,
+                }),
             });
         }
     }
@@ -683,4 +890,214 @@ fn value_text(v: &Value) -> String {
         Value::Quantity(q) => format!("{}{}", q.number, q.unit.as_ref().map_or("", |u| u.text.as_str())),
         Value::Name(i) | Value::Str(i) => i.text.clone(),
     }
+}
+
+/// The band values of a statement that may read them from `file="…"`: the
+/// inline `BAND=VALUE` pairs, then those of the CSV file, each with the file's
+/// name and the line it came from.
+struct Banded {
+    values: Vec<(BandValue, Option<(String, usize)>)>,
+    /// The options other than `file`.
+    rest: Vec<crate::syntax::Opt>,
+    /// False when the `file=` option or the file itself had an error.
+    ok: bool,
+    /// Errors of rows that are not values, by line: pushed in line order
+    /// among those of the values (see [`from_file`]).
+    pending: Vec<(usize, Diagnostic)>,
+}
+
+/// Split off the `file="…"` option of `options` and read its CSV rows
+/// (`band,value`, `#` comments, an optional header line) relative to the
+/// folder of the .tvl file. Every problem of the file is a diagnostic at the
+/// `file=` value.
+fn banded(inline: &[BandValue], options: &[crate::syntax::Opt], owner: &str, cx: &mut Cx) -> Banded {
+    let mut out = Banded {
+        values: inline.iter().map(|b| (b.clone(), None)).collect(),
+        rest: Vec::new(),
+        ok: true,
+        pending: Vec::new(),
+    };
+    let mut given: Option<Span> = None;
+    for o in options {
+        if o.key.text != "file" {
+            out.rest.push(o.clone());
+            continue;
+        }
+        if let Some(first) = given {
+            cx.push(
+                Diagnostic::new(Code::DuplicateParam, o.key.span, "`file` is given twice")
+                    .with_label("again here")
+                    .with_related(first, "first given here")
+                    .with_help("read the band values from one file"),
+            );
+            out.ok = false;
+            continue;
+        }
+        given = Some(o.span);
+        let Some(Value::Str(path)) = &o.value else {
+            let span = o.value.as_ref().map_or(o.span, Value::span);
+            cx.push(
+                Diagnostic::new(Code::Syntax, span, "`file` takes a quoted path")
+                    .with_label("expected a string")
+                    .with_help("write e.g. `file=\"values.csv\"` (relative to the .tvl file's folder)"),
+            );
+            out.ok = false;
+            continue;
+        };
+        let span = path.span;
+        let Some(dir) = cx.dir.clone() else {
+            cx.push(
+                Diagnostic::new(Code::Structure, span, format!("{owner}: `file` cannot be read here"))
+                    .with_label("not read")
+                    .with_help("the folder of this text is not known (it is not a saved file): write the bands inline"),
+            );
+            out.ok = false;
+            continue;
+        };
+        let full = dir.join(&path.text);
+        let text = match std::fs::read(&full) {
+            Ok(bytes) => match String::from_utf8(bytes) {
+                Ok(t) => t,
+                Err(_) => {
+                    cx.push(
+                        Diagnostic::new(Code::Syntax, span, format!("`{}` is not valid UTF-8", path.text))
+                            .with_label("not text")
+                            .with_help("save the CSV file as UTF-8 text"),
+                    );
+                    out.ok = false;
+                    continue;
+                }
+            },
+            Err(e) => {
+                let reason = match e.kind() {
+                    std::io::ErrorKind::NotFound => "no such file".to_string(),
+                    std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
+                    _ if full.is_dir() => "it is a directory".to_string(),
+                    _ => e.to_string(),
+                };
+                cx.push(
+                    Diagnostic::new(Code::UnknownName, span, format!("cannot read `{}`: {reason}", path.text))
+                        .with_label("cannot read")
+                        .with_help("the path is relative to the folder of the .tvl file: check its name and place"),
+                );
+                out.ok = false;
+                continue;
+            }
+        };
+        let mut data_lines = 0usize;
+        let mut rows = 0usize;
+        for (i, raw) in text.lines().enumerate() {
+            let line = raw.split('#').next().unwrap_or("").trim();
+            if line.is_empty() {
+                continue;
+            }
+            data_lines += 1;
+            let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+            let parsed = match fields[..] {
+                [b, v] => split_quantity(b, span).zip(split_quantity(v, span)),
+                _ => None,
+            };
+            let Some((mut band, value)) = parsed else {
+                // The first line may be a header such as `band,value`.
+                let header = data_lines == 1 && !line.starts_with(|c: char| c.is_ascii_digit() || ".+-".contains(c));
+                if !header {
+                    out.pending.push((
+                        i + 1,
+                        Diagnostic::new(
+                            Code::Syntax,
+                            span,
+                            format!(
+                                "`{}` line {}: expected `band,value`, found `{}`",
+                                path.text,
+                                i + 1,
+                                short_text(line)
+                            ),
+                        )
+                        .with_label(format!("bad row in line {}", i + 1))
+                        .with_help("each row is a nominal band centre and its value, e.g. `31.5,-38.2dB`"),
+                    ));
+                    out.ok = false;
+                }
+                continue;
+            };
+            if band.unit.is_none() {
+                band.unit = Some(Ident { text: "Hz".into(), span });
+            }
+            rows += 1;
+            out.values.push((BandValue { band, value, span }, Some((path.text.clone(), i + 1))));
+        }
+        if rows == 0 && out.ok {
+            cx.push(
+                Diagnostic::new(Code::MissingParam, span, format!("`{}` has no `band,value` rows", path.text))
+                    .with_label("empty")
+                    .with_help("give one row per band, e.g. `31.5,-38.2dB`"),
+            );
+            out.ok = false;
+        }
+    }
+    out
+}
+
+/// `31.5`, `-38.2dB`, `1.2 kN` → a quantity whose spans are all `span`.
+fn split_quantity(text: &str, span: Span) -> Option<Quantity> {
+    let b = text.as_bytes();
+    let mut i = 0;
+    if i < b.len() && (b[i] == b'+' || b[i] == b'-') {
+        i += 1;
+    }
+    let digits_from = i;
+    while i < b.len() && (b[i].is_ascii_digit() || b[i] == b'.') {
+        i += 1;
+    }
+    if i == digits_from || !b[digits_from..i].iter().any(u8::is_ascii_digit) {
+        return None;
+    }
+    if i < b.len() && (b[i] == b'e' || b[i] == b'E') {
+        let mut j = i + 1;
+        if j < b.len() && (b[j] == b'+' || b[j] == b'-') {
+            j += 1;
+        }
+        if j < b.len() && b[j].is_ascii_digit() {
+            while j < b.len() && b[j].is_ascii_digit() {
+                j += 1;
+            }
+            i = j;
+        }
+    }
+    let number = text[..i].to_string();
+    let unit = text[i..].trim();
+    if unit.contains(char::is_whitespace) {
+        return None;
+    }
+    let unit = (!unit.is_empty()).then(|| Ident { text: unit.to_string(), span });
+    Some(Quantity { number, number_span: span, unit, span })
+}
+
+fn short_text(s: &str) -> String {
+    if s.chars().count() > 40 {
+        format!("{}…", s.chars().take(40).collect::<String>())
+    } else {
+        s.to_string()
+    }
+}
+
+/// Name the file and line in the diagnostics pushed since `mark` by a value
+/// read from a file, and keep them at the `file=` value. The errors of the
+/// file's rows before that line go first, so all are in line order.
+fn from_file(
+    cx: &mut Cx,
+    mark: usize,
+    at: &Option<(String, usize)>,
+    span: Span,
+    pending: &mut Vec<(usize, Diagnostic)>,
+) {
+    let Some((file, line)) = at else { return };
+    for d in &mut cx.diags[mark..] {
+        d.message = format!("`{file}` line {line}: {}", d.message);
+        d.span = span;
+        d.related.retain(|r| r.0 != span);
+    }
+    let before: Vec<Diagnostic> = pending.iter().filter(|p| p.0 < *line).map(|p| p.1.clone()).collect();
+    pending.retain(|p| p.0 >= *line);
+    cx.diags.splice(mark..mark, before);
 }

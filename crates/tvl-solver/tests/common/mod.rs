@@ -30,7 +30,7 @@ pub fn layer(thickness: f64, rho: f64, e: f64, xi: f64) -> ComponentKind {
 }
 
 pub fn layer_n(thickness: f64, rho: f64, e: f64, xi: f64, sublayers: u32) -> ComponentKind {
-    ComponentKind::Layer { thickness, rho, e, damping: xi, sublayers }
+    ComponentKind::Layer { thickness, rho, e, damping: xi, sublayers, slice_e: None }
 }
 
 pub fn rock(rho: f64, cp: f64) -> ComponentKind {

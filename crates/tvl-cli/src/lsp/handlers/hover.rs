@@ -403,7 +403,19 @@ fn facts(s: &mut String, track: &Track, ci: usize, g: Option<&Geometry>) {
                 );
             }
         }
-        ComponentKind::Layer { thickness, rho, e, sublayers, .. } => {
+        ComponentKind::Layer { thickness, rho, e, sublayers, slice_e, .. } => {
+            if let Some(es) = slice_e {
+                // From an `E=PROFILE`: the E of each slice, top down.
+                let h = thickness / es.len() as f64;
+                let list: Vec<String> = es
+                    .iter()
+                    .enumerate()
+                    .map(|(i, x)| format!("{} MPa at {} m", sig(x / 1e6), sig((i as f64 + 0.5) * h)))
+                    .collect();
+                let _ =
+                    writeln!(s, "- E from the profile, per slice (mid-slice depth in the layer): {}", list.join(", "));
+                let _ = writeln!(s, "- the figures below use the mean E = {} MPa", sig(e / 1e6));
+            }
             let c = (e / rho).sqrt();
             let lambda = c / 100.0;
             let _ = writeln!(s, "- wave speed C = √(E/ρ) = {} m/s", sig(c));
