@@ -138,6 +138,28 @@ impl Env {
         Ok(Env { registry, no_plugins: cli.no_plugins, verbose: cli.verbose })
     }
 
+    /// Read and check a file for a command that needs its model: the
+    /// diagnostics are printed; `Err` is the exit status (2 for I/O, 1 when the
+    /// file has errors or plugin components could not be loaded), and the
+    /// message says that nothing was `done` (e.g. "solved").
+    pub fn load_model(&self, path: &Path, done: &str) -> Result<files::Source, u8> {
+        let src = self.load(path).map_err(|msg| {
+            eprintln!("tvl: {msg}");
+            2u8
+        })?;
+        files::report(&src, &src.checked.diagnostics);
+        if src.checked.model.is_none() {
+            let n = src.checked.diagnostics.iter().filter(|d| d.is_error()).count();
+            if n > 0 {
+                eprintln!("{}: {n} error{}; nothing {done}", src.name, if n == 1 { "" } else { "s" });
+            } else {
+                eprintln!("{}: nothing {done}: components of plugin kinds were not loaded", src.name);
+            }
+            return Err(1);
+        }
+        Ok(src)
+    }
+
     /// Read and check a file, loading the plugins it names.
     pub fn load(&self, path: &Path) -> Result<files::Source, String> {
         if self.no_plugins {

@@ -61,18 +61,11 @@ pub struct Design {
 }
 
 pub fn run(args: &OptimizeArgs, env: &crate::Env) -> u8 {
-    let src = match env.load(&args.file) {
+    let src = match env.load_model(&args.file, "optimized") {
         Ok(s) => s,
-        Err(msg) => {
-            eprintln!("tvl: {msg}");
-            return 2;
-        }
+        Err(code) => return code,
     };
-    files::report(&src, &src.checked.diagnostics);
-    let Some(model) = src.checked.model.as_ref() else {
-        eprintln!("{}: the file has errors; nothing optimized", src.name);
-        return 1;
-    };
+    let model = src.checked.model.as_ref().expect("load_model returns a checked model");
     if model.limit.is_none() {
         eprintln!("tvl: {}: `tvl optimize` needs a `limit` statement (e.g. `limit 32dBA transfer=NAME`)", src.name);
         return 2;

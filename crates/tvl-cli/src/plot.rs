@@ -76,21 +76,11 @@ pub fn run(args: &PlotArgs, env: &crate::Env) -> u8 {
             return 2;
         }
     }
-    let src = match env.load(&args.file) {
+    let src = match env.load_model(&args.file, "plotted") {
         Ok(s) => s,
-        Err(msg) => {
-            eprintln!("tvl: {msg}");
-            return 2;
-        }
+        Err(code) => return code,
     };
-    files::report(&src, &src.checked.diagnostics);
-    let Some(model) = src.checked.model.as_ref() else {
-        let n = src.checked.diagnostics.iter().filter(|d| d.is_error()).count();
-        if n > 0 {
-            eprintln!("{}: {n} error{}; nothing plotted", src.name, if n == 1 { "" } else { "s" });
-        }
-        return 1;
-    };
+    let model = src.checked.model.as_ref().expect("load_model returns a checked model");
     let what =
         args.what.unwrap_or(if model.comparisons.is_empty() { What::Accelerations } else { What::InsertionLoss });
 

@@ -56,23 +56,11 @@ pub enum Quantity {
 }
 
 pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
-    let src = match env.load(&args.file) {
+    let src = match env.load_model(&args.file, "solved") {
         Ok(s) => s,
-        Err(msg) => {
-            eprintln!("tvl: {msg}");
-            return 2;
-        }
+        Err(code) => return code,
     };
-    files::report(&src, &src.checked.diagnostics);
-    let Some(model) = src.checked.model.as_ref() else {
-        let n = src.checked.diagnostics.iter().filter(|d| d.is_error()).count();
-        if n > 0 {
-            eprintln!("{}: {n} error{}; nothing solved", src.name, if n == 1 { "" } else { "s" });
-        } else {
-            eprintln!("{}: nothing solved: components of plugin kinds were not loaded", src.name);
-        }
-        return 1;
-    };
+    let model = src.checked.model.as_ref().expect("load_model returns a checked model");
     if env.verbose {
         // The E of each slice of a layer with `E=PROFILE`.
         for t in &model.tracks {
