@@ -1054,6 +1054,42 @@ fn too_many_points(n: f64, span: Span) -> Diagnostic {
     .with_help("use a coarser `step` or fewer `points`; split a very fine study into several ranges")
 }
 
+/// `track T has no component NAME`, with the closest name as help, else `fallback`.
+fn unknown_component<'a>(
+    track: &str,
+    target: &Ident,
+    names: impl IntoIterator<Item = &'a str>,
+    fallback: impl FnOnce() -> String,
+) -> Diagnostic {
+    let help = closest(&target.text, names).map(|c| format!("did you mean `{c}`?")).unwrap_or_else(fallback);
+    Diagnostic::new(Code::UnknownName, target.span, format!("track `{track}` has no component `{}`", target.text))
+        .with_label("unknown component")
+        .with_help(help)
+}
+
+/// The third-octave band a quantity names (its nominal label or exact centre);
+/// a frequency that names no band is a `tvl::frequency` error with the nearest.
+fn band_of(q: &Quantity, what: &str, cx: &mut Cx) -> Option<i32> {
+    let f = quantity_of(q, what, Dimension::FREQUENCY, cx)?;
+    let n = Bands::from_frequency(f);
+    if n.is_none() {
+        let near = (10.0 * f.log10()).round().clamp(Bands::MIN_BAND as f64, Bands::MAX_BAND as f64) as i32;
+        cx.push(
+            Diagnostic::new(
+                Code::Frequency,
+                q.span,
+                format!("{} is not a third-octave band", format_value(f, Some(Dimension::FREQUENCY))),
+            )
+            .with_label("not a band centre")
+            .with_help(format!(
+                "bands are named by their nominal centre (… 16, 20, 25, 31.5, 40 …); the nearest is {} Hz",
+                short(Bands::nominal(near))
+            )),
+        );
+    }
+    n
+}
+
 fn lower_bands(kind: &Ident, range: &RangeAst, cx: &mut Cx) -> Option<Bands> {
     if kind.text != "third-octave" {
         cx.push(
@@ -1063,29 +1099,8 @@ fn lower_bands(kind: &Ident, range: &RangeAst, cx: &mut Cx) -> Option<Bands> {
         );
         return None;
     }
-    let lo = quantity_of(&range.from, "band", Dimension::FREQUENCY, cx);
-    let hi = quantity_of(&range.to, "band", Dimension::FREQUENCY, cx);
-    let band = |q: &Quantity, f: f64, cx: &mut Cx| -> Option<i32> {
-        let n = Bands::from_frequency(f);
-        if n.is_none() {
-            let near = (10.0 * f.log10()).round().clamp(Bands::MIN_BAND as f64, Bands::MAX_BAND as f64) as i32;
-            cx.push(
-                Diagnostic::new(
-                    Code::Frequency,
-                    q.span,
-                    format!("{} is not a third-octave band", format_value(f, Some(Dimension::FREQUENCY))),
-                )
-                .with_label("not a band centre")
-                .with_help(format!(
-                    "bands are named by their nominal centre (… 16, 20, 25, 31.5, 40 …); the nearest is {} Hz",
-                    short(Bands::nominal(near))
-                )),
-            );
-        }
-        n
-    };
-    let a = lo.and_then(|f| band(&range.from, f, cx));
-    let b = hi.and_then(|f| band(&range.to, f, cx));
+    let a = band_of(&range.from, "band", cx);
+    let b = band_of(&range.to, "band", cx);
     let (a, b) = (a?, b?);
     if b < a {
         cx.push(
@@ -1498,24 +1513,17 @@ fn lower_track(
             continue;
         }
         let Some((ci, node)) = node else {
-            let help =
-                closest(&target.text, nodes.iter().map(String::as_str).chain(comp_names.keys().map(String::as_str)))
-                    .map(|c| format!("did you mean `{c}`?"))
-                    .unwrap_or_else(|| {
-                        format!(
-                            "the components of `{track_name}` are {}",
-                            list(comp_names.keys().map(String::as_str).collect())
-                        )
-                    });
-            cx.push(
-                Diagnostic::new(
-                    Code::UnknownName,
-                    target.span,
-                    format!("track `{track_name}` has no component `{}`", target.text),
-                )
-                .with_label("unknown component")
-                .with_help(help),
-            );
+            cx.push(unknown_component(
+                track_name,
+                target,
+                nodes.iter().map(String::as_str).chain(comp_names.keys().map(String::as_str)),
+                || {
+                    format!(
+                        "the components of `{track_name}` are {}",
+                        list(comp_names.keys().map(String::as_str).collect())
+                    )
+                },
+            ));
             ok = false;
             continue;
         };
@@ -1606,20 +1614,12 @@ fn lower_sweeps(
         let StmtKind::Sweep { component, param, range, options } = &s.kind else { continue };
         let Some(ci) = track.components.iter().position(|c| c.name == component.text) else {
             if !failed.contains(&component.text.as_str()) {
-                let help = closest(&component.text, track.components.iter().map(|c| c.name.as_str()))
-                    .map(|c| format!("did you mean `{c}`?"))
-                    .unwrap_or_else(|| {
-                        "sweep a component of this track: `sweep COMPONENT.PARAM FROM..TO steps=N`".into()
-                    });
-                cx.push(
-                    Diagnostic::new(
-                        Code::UnknownName,
-                        component.span,
-                        format!("track `{}` has no component `{}`", track.name, component.text),
-                    )
-                    .with_label("unknown component")
-                    .with_help(help),
-                );
+                cx.push(unknown_component(
+                    &track.name,
+                    component,
+                    track.components.iter().map(|c| c.name.as_str()),
+                    || "sweep a component of this track: `sweep COMPONENT.PARAM FROM..TO steps=N`".into(),
+                ));
             }
             ok = false;
             continue;

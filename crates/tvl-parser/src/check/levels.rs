@@ -2,7 +2,8 @@
 //! of designing to a noise limit (docs/language.md, "transfer" … "choose").
 
 use super::{
-    check_range, closest, eval_quantity, eval_value, format_value, list, short, validate, Cx, SpanTextHint as _,
+    band_of, check_range, closest, eval_quantity, eval_value, list, short, unknown_component, validate, Cx,
+    SpanTextHint as _,
 };
 use crate::diagnostic::{Code, Diagnostic, Span};
 use crate::ir::{self, Bands};
@@ -45,7 +46,7 @@ pub(super) fn lower_levels(
         let mut bands: Vec<(i32, f64, Span)> = Vec::new();
         for (bv, at) in &read.values {
             let mark = cx.diags.len();
-            let n = band_of(&bv.band, cx);
+            let n = band_of(&bv.band, "band centre", cx);
             let level = level_of(&bv.value, &["dB"], "a transfer", "20Hz=-40dB", cx);
             let dup = n.and_then(|n| bands.iter().find(|(b, ..)| *b == n)).map(|b| b.2);
             if let (Some(n), Some(first)) = (n, dup) {
@@ -232,28 +233,6 @@ fn limit_transfer(
     found
 }
 
-/// The third-octave band a frequency names.
-fn band_of(q: &Quantity, cx: &mut Cx) -> Option<i32> {
-    let f = eval_quantity(q, "band centre", None, &ParamType::Quantity(Dimension::FREQUENCY), cx)?;
-    let n = Bands::from_frequency(f);
-    if n.is_none() {
-        let near = (10.0 * f.log10()).round().clamp(Bands::MIN_BAND as f64, Bands::MAX_BAND as f64) as i32;
-        cx.push(
-            Diagnostic::new(
-                Code::Frequency,
-                q.span,
-                format!("{} is not a third-octave band", format_value(f, Some(Dimension::FREQUENCY))),
-            )
-            .with_label("not a band centre")
-            .with_help(format!(
-                "bands are named by their nominal centre (… 16, 20, 25, 31.5, 40 …); the nearest is {} Hz",
-                short(Bands::nominal(near))
-            )),
-        );
-    }
-    n
-}
-
 /// A level in dB: a number with one of `units` (or none). `what` names the
 /// value in messages; `example` is how to write it.
 fn level_of(q: &Quantity, units_ok: &[&str], what: &str, example: &str, cx: &mut Cx) -> Option<f64> {
@@ -352,7 +331,7 @@ pub(super) fn lower_excitations(
             let mut bands: Vec<(i32, f64, Span)> = Vec::new();
             for (bv, at) in &read.values {
                 let mark = cx.diags.len();
-                let n = band_of(&bv.band, cx);
+                let n = band_of(&bv.band, "band centre", cx);
                 let value = if is_force {
                     force_of(&bv.value, cx)
                 } else {
@@ -384,18 +363,12 @@ pub(super) fn lower_excitations(
             let Some(tracks) = tracks else { continue };
             let track = &tracks[ti];
             let Some(ci) = track.components.iter().position(|c| c.name == target.text) else {
-                let help = closest(&target.text, track.components.iter().map(|c| c.name.as_str()))
-                    .map(|c| format!("did you mean `{c}`?"))
-                    .unwrap_or_else(|| "name the component the track's `load` acts on".to_string());
-                cx.push(
-                    Diagnostic::new(
-                        Code::UnknownName,
-                        target.span,
-                        format!("track `{}` has no component `{}`", track.name, target.text),
-                    )
-                    .with_label("unknown component")
-                    .with_help(help),
-                );
+                cx.push(unknown_component(
+                    &track.name,
+                    target,
+                    track.components.iter().map(|c| c.name.as_str()),
+                    || "name the component the track's `load` acts on".to_string(),
+                ));
                 continue;
             };
             let loads: Vec<usize> =
@@ -494,18 +467,12 @@ pub(super) fn lower_costs(blocks: &[&TrackBlock], tracks: Option<&[ir::Track]>, 
             let Some(tracks) = tracks else { continue };
             let track = &tracks[ti];
             let Some(ci) = track.components.iter().position(|c| c.name == target.text) else {
-                let help = closest(&target.text, track.components.iter().map(|c| c.name.as_str()))
-                    .map(|c| format!("did you mean `{c}`?"))
-                    .unwrap_or_else(|| "name a component of this track".to_string());
-                cx.push(
-                    Diagnostic::new(
-                        Code::UnknownName,
-                        target.span,
-                        format!("track `{}` has no component `{}`", track.name, target.text),
-                    )
-                    .with_label("unknown component")
-                    .with_help(help),
-                );
+                cx.push(unknown_component(
+                    &track.name,
+                    target,
+                    track.components.iter().map(|c| c.name.as_str()),
+                    || "name a component of this track".to_string(),
+                ));
                 continue;
             };
             if !v.complete {
