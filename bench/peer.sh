@@ -17,8 +17,9 @@ shared=${TVL_SHARED:-../shared}
 cargo build --release -q -p tvl-solver --example peer
 peer_out=$(env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE python3 "$shared/peers/numpy_chain.py" \
   "$shared/peers/table2_alt3.json" --points "$points" --repeat "$repeat")
+# (the first tvl run also says on stderr which instruction set its blocks use)
 tvl1_out=$(target/release/examples/peer bench/table2-alt3.tvl --points "$points" --repeat "$repeat" --threads 1)
-tvl2_out=$(target/release/examples/peer bench/table2-alt3.tvl --points "$points" --repeat "$repeat" --threads 2)
+tvl2_out=$(target/release/examples/peer bench/table2-alt3.tvl --points "$points" --repeat "$repeat" --threads 2 2>/dev/null)
 python3 - "$peer_out" "$tvl1_out" "$tvl2_out" <<'PY'
 import sys
 def parse(out):

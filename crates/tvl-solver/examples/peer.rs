@@ -61,6 +61,7 @@ fn main() {
     }
     let dt = t.elapsed().as_secs_f64() / repeat as f64;
     println!("solve_seconds {dt:.6} points {points}");
+    eprintln!("tvl blocks run in: {}", tvl_solver::instruction_set());
     for (nom, lv) in solution.bands.layout.nominal_hz.iter().zip(&solution.bands.floor_velocity_db) {
         println!("{:>6} Hz  {lv:7.2} dB", format!("{nom}"));
     }

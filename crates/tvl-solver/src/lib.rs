@@ -40,4 +40,4 @@ pub use solution::{
 pub use spreading::Geometry;
 pub use streaming::solve_model_bands;
 pub use study::{solve_sweep, SweepComparison, SweepSolution};
-pub use sweep::{Block, SweepWork, LANES};
+pub use sweep::{instruction_set, Block, SweepWork, LANES};

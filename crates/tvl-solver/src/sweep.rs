@@ -22,6 +22,38 @@ use crate::element::{mat_kernel, phasor, x_cot_csc_phasor, x_cot_csc_series_kern
 use crate::error::SolveError;
 use crate::plan::{Floor, FrequencyResult, Plan};
 
+/// The instruction set a block runs in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Isa {
+    /// The target's baseline (SSE2 on x86-64).
+    Baseline,
+    /// AVX2 (256-bit vectors), x86-64 only.
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+}
+
+impl Isa {
+    /// The best this CPU has (std caches the CPU query). `TVL_NO_AVX2` set in
+    /// the environment forces the baseline, for comparison.
+    pub(crate) fn detect() -> Isa {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") && std::env::var_os("TVL_NO_AVX2").is_none() {
+            return Isa::Avx2;
+        }
+        Isa::Baseline
+    }
+}
+
+/// The instruction set the solver's blocks run in on this machine
+/// (`"avx2"` or `"baseline"`), for `--verbose` and benchmark reports.
+pub fn instruction_set() -> &'static str {
+    match Isa::detect() {
+        Isa::Baseline => "baseline",
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => "avx2",
+    }
+}
+
 /// Frequencies solved together in one block.
 pub const LANES: usize = 8;
 
@@ -205,6 +237,8 @@ pub struct SweepWork {
     base_omega: f64,
     scalar: crate::plan::Work,
     scratch: Vec<Complex64>,
+    /// The instruction set of the blocks.
+    pub(crate) isa: Isa,
 }
 
 /// One solved block of consecutive frequencies of a sweep.
@@ -274,6 +308,7 @@ impl Plan {
             base_omega: f64::NAN,
             scalar: self.work(),
             scratch: vec![Complex64::new(0.0, 0.0); n],
+            isa: Isa::detect(),
         }
     }
 
@@ -388,9 +423,35 @@ impl Plan {
         Ok(())
     }
 
-    /// Assembles and solves one block; `false` on any anomaly.
-    #[inline(never)]
+    /// Assembles and solves one block; `false` on any anomaly. On an x86-64
+    /// CPU with AVX2 (checked at run time, once) the block runs as a copy of
+    /// the same code compiled for AVX2: twice the lanes per instruction of the
+    /// baseline SSE2. Both copies do the same IEEE operations in the same order
+    /// (no fused multiply–add is enabled), so their results are bit-identical.
+    #[inline]
     fn block<const FULL: bool>(&self, work: &mut SweepWork, phasors: Phasors) -> bool {
+        match work.isa {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `Isa::Avx2` is only chosen on a CPU with AVX2 (`Isa::detect`).
+            Isa::Avx2 => unsafe { self.block_avx2::<FULL>(work, phasors) },
+            Isa::Baseline => self.block_baseline::<FULL>(work, phasors),
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    #[inline(never)]
+    fn block_avx2<const FULL: bool>(&self, work: &mut SweepWork, phasors: Phasors) -> bool {
+        self.block_body::<FULL>(work, phasors)
+    }
+
+    #[inline(never)]
+    fn block_baseline<const FULL: bool>(&self, work: &mut SweepWork, phasors: Phasors) -> bool {
+        self.block_body::<FULL>(work, phasors)
+    }
+
+    #[inline(always)]
+    fn block_body<const FULL: bool>(&self, work: &mut SweepWork, phasors: Phasors) -> bool {
         let omega = work.omega;
         let w2 = lanes(|l| omega[l] * omega[l]);
         let n = self.len();
@@ -588,5 +649,91 @@ impl Plan {
             work.floor[2].set(l, floor.acceleration);
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use tvl_parser::{check, Plugins, Registry};
+
+    /// Tracks covering every branch of the block: rigid, dashpot and cone
+    /// floors, mats, thin layers on the series branch, many slices.
+    const TRACKS: &str = "
+track dashpot {
+  mass_spring wagon mass=21300kg f0=3Hz damp=0.1
+  mass_spring axle mass=1200kg k=5e8 damp=0.1
+  mass sleeper mass=300kg
+  spread angle=26.6deg length=2.6m width=0.3m
+  layer ballast thickness=0.6m rho=1800kg/m3 E=150MPa damp=0.15 sublayers=7
+  mat mat thickness=0.085m rho=500kg/m3 s=24MN/m3 damp=0.15
+  layer thin thickness=1mm rho=2000kg/m3 E=150MPa damp=0.15
+  rock floor rho=2700kg/m3 cp=5000m/s coupling=dashpot
+  load axle 1kN
+}
+track rigid {
+  mass sleeper mass=300kg
+  spread angle=26.6deg area=0.78m2
+  layer a thickness=0.3m rho=1900kg/m3 E=100MPa damp=5%
+  spring pad k=80MN/m damp=10%
+  layer b thickness=2m rho=1900kg/m3 E=100MPa damp=5%
+  rock floor rho=2700kg/m3 cp=5000m/s coupling=rigid
+  load sleeper 1kN
+}
+track cone {
+  mass sleeper mass=300kg
+  spread angle=26.6deg area=0.78m2
+  layer a thickness=0.3m rho=1900kg/m3 E=100MPa damp=5%
+  rock floor rho=2700kg/m3 cp=5000m/s nu=0.25 coupling=cone
+  load sleeper 1kN
+}
+";
+
+    fn run(plan: &Plan, hz: &[f64], isa: Isa, full: bool) -> Vec<u64> {
+        let mut work = plan.sweep_work();
+        work.isa = isa;
+        let mut bits = Vec::new();
+        let mut push = |c: Complex64| bits.extend([c.re.to_bits(), c.im.to_bits()]);
+        if full {
+            plan.sweep(hz, &mut work, |_, r| {
+                r.displacement.iter().for_each(|&u| push(u));
+                push(r.floor.force);
+                push(r.floor.acceleration);
+            })
+        } else {
+            plan.sweep_floor(hz, &mut work, |_, f| {
+                push(f.force);
+                push(f.acceleration);
+            })
+        }
+        .unwrap();
+        bits
+    }
+
+    #[test]
+    fn every_instruction_set_gives_bit_identical_results() {
+        let checked = check(TRACKS, &Registry::builtin(), Plugins::Unsupported);
+        assert!(!checked.has_errors(), "{:#?}", checked.diagnostics);
+        let model = checked.model.unwrap();
+        let uniform: Vec<f64> = (0..1000).map(|i| 0.5 + 0.997 * i as f64).collect();
+        let log: Vec<f64> = (0..300).map(|i| 10f64.powf(i as f64 / 60.0)).collect();
+        let isas = [
+            Isa::Baseline,
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2,
+        ];
+        let available: Vec<Isa> = isas.into_iter().filter(|&i| i == Isa::Baseline || Isa::detect() == i).collect();
+        for track in &model.tracks {
+            let plan = Plan::new(track).unwrap();
+            for hz in [&uniform, &log] {
+                for full in [false, true] {
+                    let reference = run(&plan, hz, Isa::Baseline, full);
+                    for &isa in &available {
+                        assert!(run(&plan, hz, isa, full) == reference, "{} {isa:?} full={full}", track.name);
+                    }
+                }
+            }
+        }
+        eprintln!("instruction sets compared: {available:?}");
     }
 }
