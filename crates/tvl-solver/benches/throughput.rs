@@ -1,7 +1,7 @@
 //! Solve throughput, in element-frequency evaluations per second (criterion's
 //! "elements" are element × frequency pairs):
 //! - the Table 2 examples at their 491 points and at 10^6 points;
-//! - chains of 10 … 10^4 elements (cost linear in elements × frequencies);
+//! - chains of 10 … 10^4 elements at 491 points (cost linear in elements);
 //! - a 1000-point design sweep on 1 and on 2 threads.
 //!
 //! `cargo bench -p tvl-solver --bench throughput`; figures in docs/performance.md.
@@ -70,8 +70,10 @@ fn chains(c: &mut Criterion) {
     let mut g = c.benchmark_group("chain_elements");
     g.sample_size(10);
     for n in [10usize, 100, 1000, 10_000] {
-        // Keep elements × frequencies near 10^6 so each point costs the same.
-        let points = (1_000_000 / n).max(20);
+        // The paper's grid (491 points) at every length: the whole solve,
+        // setting up the plan included, so a cost per element that does not
+        // scale with the frequencies would show as well.
+        let points = 491;
         let model = chain(n, points);
         let t = &model.tracks[0];
         g.throughput(Throughput::Elements(elements(t) * points as u64));

@@ -113,6 +113,11 @@ pub struct Plan {
     pub(crate) externals: Vec<usize>,
     /// The floor of `coupling=cone`.
     pub(crate) cone: Option<ConeFloor>,
+    /// A load carried down the elimination that is this small (10^−200 of the
+    /// largest applied load, and above the subnormal range) is taken as zero:
+    /// nothing it leads to can show in an output (squared, as every level is,
+    /// it underflows to zero anyway).
+    pub(crate) negligible_load: f64,
 }
 
 impl Plan {
@@ -283,6 +288,8 @@ impl Plan {
             _ => None,
         };
 
+        let largest_load = loads.iter().map(|l| l.re.abs() + l.im.abs()).fold(0.0, f64::max);
+        let negligible_load = (largest_load * 1e-200).max(f64::MIN_POSITIVE * 2f64.powi(64));
         Ok(Plan {
             track: name(),
             source: track.source,
@@ -302,6 +309,7 @@ impl Plan {
             mats,
             externals,
             cone,
+            negligible_load,
         })
     }
 

@@ -54,6 +54,9 @@ pub fn instruction_set() -> &'static str {
     }
 }
 
+/// Rows between two checks of the carried load for negligible lanes.
+const FLUSH_EVERY: usize = 8;
+
 /// Frequencies solved together in one block.
 pub const LANES: usize = 8;
 
@@ -140,6 +143,16 @@ impl Cx {
         let ok = std::array::from_fn(|l| s[l] >= f64::MIN_POSITIVE && s[l] <= f64::MAX);
         let r = lanes(|l| 1.0 / s[l]);
         (Cx { re: lanes(|l| self.re[l] * r[l]), im: lanes(|l| -self.im[l] * r[l]) }, ok)
+    }
+
+    /// Zero in the lanes where |re| + |im| < `tiny`.
+    #[inline(always)]
+    fn zero_below(self, tiny: f64) -> Cx {
+        let a = self.cabs1();
+        Cx {
+            re: lanes(|l| if a[l] < tiny { 0.0 } else { self.re[l] }),
+            im: lanes(|l| if a[l] < tiny { 0.0 } else { self.im[l] }),
+        }
     }
 
     #[inline(always)]
@@ -294,11 +307,14 @@ impl Plan {
             hz: [0.0; LANES],
             diag: vec![Cx::ZERO; n],
             off: vec![Cx::ZERO; n.saturating_sub(1)],
-            inv_d: vec![Cx::ZERO; n],
-            du: vec![Cx::ZERO; n],
-            du2: vec![Cx::ZERO; n],
-            x: vec![Cx::ZERO; n],
-            swapped: vec![false; n],
+            // The factors and the solution only for a full sweep (see
+            // `sweep_with_step`): a floor-only sweep of a long chain then does
+            // not pay for megabytes of fresh pages.
+            inv_d: Vec::new(),
+            du: Vec::new(),
+            du2: Vec::new(),
+            x: Vec::new(),
+            swapped: Vec::new(),
             floor: [Cx::ZERO; 3],
             steps: vec![Cx::ZERO; self.layers.len()],
             step_omega: f64::NAN,
@@ -382,6 +398,14 @@ impl Plan {
     ) -> Result<(), SolveError> {
         if hz.is_empty() {
             return Ok(());
+        }
+        let n = self.len();
+        if FULL && work.x.len() != n {
+            work.inv_d = vec![Cx::ZERO; n];
+            work.du = vec![Cx::ZERO; n];
+            work.du2 = vec![Cx::ZERO; n];
+            work.x = vec![Cx::ZERO; n];
+            work.swapped = vec![false; n];
         }
         if d_omega != work.step_omega {
             for ((g, s), j) in self.layers.iter().zip(work.steps.iter_mut()).zip(work.jump.iter_mut()) {
@@ -547,6 +571,13 @@ impl Plan {
             let mut cu = if m > 1 { off[0] } else { Cx::ZERO };
             let mut cb = Cx::splat(self.loads[0]);
             for k in 0..m - 1 {
+                if k % FLUSH_EVERY == FLUSH_EVERY - 1 {
+                    // Down a long damped chain the carried load decays without
+                    // bound; below `negligible_load` it is set to zero before it
+                    // reaches the subnormal range, where every operation on it
+                    // would cost ~100 cycles (a 10^4-layer chain ran 3× slower).
+                    cb = cb.zero_below(self.negligible_load);
+                }
                 let l = off[k];
                 let d1 = diag[k + 1];
                 let u1 = if k + 2 < m { off[k + 1] } else { Cx::ZERO };

@@ -213,3 +213,88 @@ fn pivoted_tridiagonal_matches_dense_lu_on_random_chains() {
     assert!(zero_diagonals > 300, "the test must hit exact resonances: {zero_diagonals}");
     assert!(stats.max_sweep_vs_scalar < 1e-12, "{:e}", stats.max_sweep_vs_scalar);
 }
+
+/// The block sweep (8 frequencies at a time, assembly fused into the pivoted
+/// elimination, lanes that interchange rows next to lanes that do not) against
+/// the scalar path frequency by frequency, with and without back substitution,
+/// on 500 random chains over a uniform grid through an exact resonance. The
+/// two differ by rounding only: the block forms e^{−iωa} from a table and sums
+/// areas in another order, which the systems' condition (up to ~10^5 at the
+/// exact resonances) amplifies; the bound is the one the dense LU is held to.
+#[test]
+fn block_sweeps_match_the_scalar_path_on_random_chains() {
+    let norm = |v: &[Complex64]| v.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+    let (mut full, mut floor) = (Vec::new(), Vec::new());
+    for _ in 0..500 {
+        let (track, f_res) = random_chain(&mut rng);
+        let plan = Plan::new(&track).unwrap();
+        let step = rng.range(0.01, 2.0);
+        let offset = rng.pick(24) as f64;
+        let grid: Vec<f64> = (0..24).map(|i| f_res + (i as f64 - offset) * step).filter(|&f| f > 0.0).collect();
+        let mut work = plan.work();
+        let mut sweep = plan.sweep_work();
+        plan.sweep(&grid, &mut sweep, |i, r| {
+            let scalar = plan.solve_at(TAU * grid[i], &mut work).unwrap();
+            let diff: Vec<Complex64> = r.displacement.iter().zip(scalar.displacement).map(|(a, b)| a - b).collect();
+            full.push(norm(&diff) / norm(scalar.displacement));
+            let f = scalar.floor.force;
+            floor.push((r.floor.force - f).norm() / f.norm());
+        })
+        .unwrap();
+        plan.sweep_floor(&grid, &mut sweep, |i, r| {
+            let f = plan.floor_at(TAU * grid[i], &mut work).unwrap().force;
+            floor.push((r.force - f).norm() / f.norm());
+        })
+        .unwrap();
+    }
+    let quantile = |v: &mut Vec<f64>, q: f64| {
+        v.sort_by(f64::total_cmp);
+        v[((v.len() - 1) as f64 * q) as usize]
+    };
+    let points = full.len();
+    let (f50, f99, fmax) = (quantile(&mut full, 0.5), quantile(&mut full, 0.99), quantile(&mut full, 1.0));
+    let (g50, gmax) = (quantile(&mut floor, 0.5), quantile(&mut floor, 1.0));
+    println!(
+        "{points} points, block vs scalar: displacements median {f50:.1e}, 99 % {f99:.1e}, max {fmax:.1e}; \
+         floor force median {g50:.1e}, max {gmax:.1e}"
+    );
+    assert!(points > 10_000, "{points}");
+    assert!(f50 < 1e-14 && g50 < 1e-14, "{f50:e} {g50:e}");
+    assert!(f99 < 1e-12, "{f99:e}");
+    assert!(fmax < 1e-9 && gmax < 1e-9, "{fmax:e} {gmax:e}");
+}
+
+/// Down 400 m of damped soil the load reaching the floor falls from 10^−7 of
+/// the applied one at 10 Hz to far below 10^−300 at 500 Hz. The block sweep
+/// sets a carried load under 10^−200 of the applied one to zero (so it never
+/// computes with subnormal numbers); above that it must equal the scalar
+/// path, and below it give a floor force as negligible and finite.
+#[test]
+fn a_load_that_dies_out_down_a_long_chain_is_negligible_not_slow() {
+    let mut text = String::from("track deep {\n  mass m mass=300kg\n  spread angle=0deg area=1m2\n");
+    for i in 0..400 {
+        text.push_str(&format!("  layer l{i} thickness=1m rho=1900kg/m3 E=100MPa damp=15%\n"));
+    }
+    text.push_str("  rock floor rho=2700kg/m3 cp=5000m/s\n  load m 1kN\n}\n");
+    let checked = tvl_parser::check(&text, &tvl_parser::Registry::builtin(), tvl_parser::Plugins::Unsupported);
+    assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+    let plan = Plan::new(&checked.model.unwrap().tracks[0]).unwrap();
+    let grid: Vec<f64> = (0..491).map(|i| 10.0 + i as f64).collect();
+    let (mut work, mut sweep) = (plan.work(), plan.sweep_work());
+    let (mut compared, mut negligible) = (0, 0);
+    plan.sweep_floor(&grid, &mut sweep, |i, floor| {
+        let exact = plan.floor_at(TAU * grid[i], &mut work).unwrap().force;
+        assert!(floor.force.re.is_finite() && floor.force.im.is_finite());
+        if exact.norm() > 1e-190 * 1e3 {
+            let rel = (floor.force - exact).norm() / exact.norm();
+            assert!(rel < 1e-9, "{} Hz: {rel:e}", grid[i]);
+            compared += 1;
+        } else {
+            assert!(floor.force.norm() < 1e-190 * 1e3, "{} Hz: {}", grid[i], floor.force);
+            negligible += 1;
+        }
+    })
+    .unwrap();
+    assert!(compared > 50 && negligible > 50, "{compared} compared, {negligible} negligible");
+}
