@@ -13,6 +13,7 @@
 //! reference path and names the error at the lowest frequency.
 
 use std::f64::consts::TAU;
+use std::marker::PhantomData;
 use std::ops::{Add, Mul, Neg, Sub};
 
 use num_complex::Complex64;
@@ -27,7 +28,7 @@ use crate::plan::{Floor, FrequencyResult, Plan};
 pub(crate) enum Isa {
     /// The target's baseline (SSE2 on x86-64).
     Baseline,
-    /// AVX2 (256-bit vectors), x86-64 only.
+    /// AVX2 (256-bit vectors) with FMA, x86-64 only.
     #[cfg(target_arch = "x86_64")]
     Avx2,
 }
@@ -37,7 +38,10 @@ impl Isa {
     /// the environment forces the baseline, for comparison.
     pub(crate) fn detect() -> Isa {
         #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") && std::env::var_os("TVL_NO_AVX2").is_none() {
+        if std::is_x86_feature_detected!("avx2")
+            && std::is_x86_feature_detected!("fma")
+            && std::env::var_os("TVL_NO_AVX2").is_none()
+        {
             return Isa::Avx2;
         }
         Isa::Baseline
@@ -45,12 +49,12 @@ impl Isa {
 }
 
 /// The instruction set the solver's blocks run in on this machine
-/// (`"avx2"` or `"baseline"`), for `--verbose` and benchmark reports.
+/// (`"avx2+fma"` or `"baseline"`), for benchmark reports.
 pub fn instruction_set() -> &'static str {
     match Isa::detect() {
         Isa::Baseline => "baseline",
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => "avx2",
+        Isa::Avx2 => "avx2+fma",
     }
 }
 
@@ -83,11 +87,43 @@ enum Phasors {
 
 type Re = [f64; LANES];
 
-/// A complex number per lane.
+/// How a block rounds a product followed by a sum: [`Plain`] (a·b, then + c,
+/// two roundings) or [`Fused`] (one fused multiply–add, one rounding; only in
+/// code compiled with the `fma` target feature, where it is one instruction).
+pub(crate) trait Mode: Copy + std::fmt::Debug + PartialEq + 'static {
+    const FUSED: bool;
+    fn madd(a: f64, b: f64, c: f64) -> f64;
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Cx {
+pub(crate) struct Plain;
+
+impl Mode for Plain {
+    const FUSED: bool = false;
+    #[inline(always)]
+    fn madd(a: f64, b: f64, c: f64) -> f64 {
+        a * b + c
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Fused;
+
+impl Mode for Fused {
+    const FUSED: bool = true;
+    #[inline(always)]
+    fn madd(a: f64, b: f64, c: f64) -> f64 {
+        a.mul_add(b, c)
+    }
+}
+
+/// A complex number per lane, computed in mode `M`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C)]
+pub(crate) struct Cx<M: Mode = Plain> {
     re: Re,
     im: Re,
+    mode: PhantomData<M>,
 }
 
 #[inline(always)]
@@ -95,12 +131,33 @@ fn lanes(f: impl Fn(usize) -> f64) -> Re {
     std::array::from_fn(f)
 }
 
-impl Cx {
-    const ZERO: Cx = Cx { re: [0.0; LANES], im: [0.0; LANES] };
+/// The same storage seen in another mode (the mode is a zero-sized marker, so
+/// the layouts are identical).
+#[inline(always)]
+fn in_mode<M: Mode, N: Mode>(s: &mut [Cx<M>]) -> &mut [Cx<N>] {
+    // SAFETY: `Cx` is `repr(C)` and differs between modes only in a
+    // `PhantomData`, so both element types have the same size, alignment and
+    // field offsets; the new slice borrows the old one exclusively.
+    unsafe { std::slice::from_raw_parts_mut(s.as_mut_ptr().cast::<Cx<N>>(), s.len()) }
+}
+
+impl<M: Mode> Cx<M> {
+    const ZERO: Cx<M> = Cx { re: [0.0; LANES], im: [0.0; LANES], mode: PhantomData };
 
     #[inline(always)]
-    fn splat(c: Complex64) -> Cx {
-        Cx { re: [c.re; LANES], im: [c.im; LANES] }
+    fn new(re: Re, im: Re) -> Cx<M> {
+        Cx { re, im, mode: PhantomData }
+    }
+
+    /// The same value in another mode.
+    #[inline(always)]
+    fn to<N: Mode>(self) -> Cx<N> {
+        Cx::new(self.re, self.im)
+    }
+
+    #[inline(always)]
+    fn splat(c: Complex64) -> Cx<M> {
+        Cx::new([c.re; LANES], [c.im; LANES])
     }
 
     #[inline(always)]
@@ -116,11 +173,23 @@ impl Cx {
 
     /// self · c with c one complex number.
     #[inline(always)]
-    fn mul_c(self, c: Complex64) -> Cx {
-        Cx {
-            re: lanes(|l| self.re[l] * c.re - self.im[l] * c.im),
-            im: lanes(|l| self.re[l] * c.im + self.im[l] * c.re),
+    fn mul_c(self, c: Complex64) -> Cx<M> {
+        Cx::new(
+            lanes(|l| M::madd(self.re[l], c.re, -(self.im[l] * c.im))),
+            lanes(|l| M::madd(self.re[l], c.im, self.im[l] * c.re)),
+        )
+    }
+
+    /// self − b·c (fused: four multiply–adds, each component rounded twice).
+    #[inline(always)]
+    fn sub_mul(self, b: Cx<M>, c: Cx<M>) -> Cx<M> {
+        if !M::FUSED {
+            return self - b * c;
         }
+        Cx::new(
+            lanes(|l| M::madd(-b.re[l], c.re[l], M::madd(b.im[l], c.im[l], self.re[l]))),
+            lanes(|l| M::madd(-b.re[l], c.im[l], M::madd(-b.im[l], c.re[l], self.im[l]))),
+        )
     }
 
     /// |re| + |im| per lane (LAPACK's CABS1, the pivot measure).
@@ -131,28 +200,54 @@ impl Cx {
 
     /// Per lane `if m { a } else { b }`.
     #[inline(always)]
-    fn select(m: &[bool; LANES], a: Cx, b: Cx) -> Cx {
-        Cx { re: lanes(|l| if m[l] { a.re[l] } else { b.re[l] }), im: lanes(|l| if m[l] { a.im[l] } else { b.im[l] }) }
+    fn select(m: &[bool; LANES], a: Cx<M>, b: Cx<M>) -> Cx<M> {
+        Cx::new(lanes(|l| if m[l] { a.re[l] } else { b.re[l] }), lanes(|l| if m[l] { a.im[l] } else { b.im[l] }))
     }
 
     /// 1/self, and per lane whether |self|² was a normal number (so the
     /// reciprocal is accurate and the pivot not zero).
     #[inline(always)]
-    fn recip_checked(self) -> (Cx, [bool; LANES]) {
-        let s = lanes(|l| self.re[l] * self.re[l] + self.im[l] * self.im[l]);
+    fn recip_checked(self) -> (Cx<M>, [bool; LANES]) {
+        let (r, ok) = self.inverse_norm_sqr();
+        (self.conj().scale(r), ok)
+    }
+
+    /// 1/|self|² per lane, and whether |self|² was a normal number.
+    #[inline(always)]
+    fn inverse_norm_sqr(self) -> (Re, [bool; LANES]) {
+        let s = lanes(|l| M::madd(self.re[l], self.re[l], self.im[l] * self.im[l]));
         let ok = std::array::from_fn(|l| s[l] >= f64::MIN_POSITIVE && s[l] <= f64::MAX);
-        let r = lanes(|l| 1.0 / s[l]);
-        (Cx { re: lanes(|l| self.re[l] * r[l]), im: lanes(|l| -self.im[l] * r[l]) }, ok)
+        (lanes(|l| 1.0 / s[l]), ok)
+    }
+
+    #[inline(always)]
+    fn conj(self) -> Cx<M> {
+        Cx::new(self.re, lanes(|l| -self.im[l]))
+    }
+
+    /// self · r with r real per lane.
+    #[inline(always)]
+    fn scale(self, r: Re) -> Cx<M> {
+        Cx::new(lanes(|l| self.re[l] * r[l]), lanes(|l| self.im[l] * r[l]))
+    }
+
+    /// self · conj(o).
+    #[inline(always)]
+    fn mul_conj(self, o: Cx<M>) -> Cx<M> {
+        Cx::new(
+            lanes(|l| M::madd(self.re[l], o.re[l], self.im[l] * o.im[l])),
+            lanes(|l| M::madd(self.im[l], o.re[l], -(self.re[l] * o.im[l]))),
+        )
     }
 
     /// Zero in the lanes where |re| + |im| < `tiny`.
     #[inline(always)]
-    fn zero_below(self, tiny: f64) -> Cx {
+    fn zero_below(self, tiny: f64) -> Cx<M> {
         let a = self.cabs1();
-        Cx {
-            re: lanes(|l| if a[l] < tiny { 0.0 } else { self.re[l] }),
-            im: lanes(|l| if a[l] < tiny { 0.0 } else { self.im[l] }),
-        }
+        Cx::new(
+            lanes(|l| if a[l] < tiny { 0.0 } else { self.re[l] }),
+            lanes(|l| if a[l] < tiny { 0.0 } else { self.im[l] }),
+        )
     }
 
     #[inline(always)]
@@ -161,64 +256,64 @@ impl Cx {
     }
 }
 
-impl Add for Cx {
-    type Output = Cx;
+impl<M: Mode> Add for Cx<M> {
+    type Output = Cx<M>;
     #[inline(always)]
-    fn add(self, o: Cx) -> Cx {
-        Cx { re: lanes(|l| self.re[l] + o.re[l]), im: lanes(|l| self.im[l] + o.im[l]) }
+    fn add(self, o: Cx<M>) -> Cx<M> {
+        Cx::new(lanes(|l| self.re[l] + o.re[l]), lanes(|l| self.im[l] + o.im[l]))
     }
 }
 
-impl Sub for Cx {
-    type Output = Cx;
+impl<M: Mode> Sub for Cx<M> {
+    type Output = Cx<M>;
     #[inline(always)]
-    fn sub(self, o: Cx) -> Cx {
-        Cx { re: lanes(|l| self.re[l] - o.re[l]), im: lanes(|l| self.im[l] - o.im[l]) }
+    fn sub(self, o: Cx<M>) -> Cx<M> {
+        Cx::new(lanes(|l| self.re[l] - o.re[l]), lanes(|l| self.im[l] - o.im[l]))
     }
 }
 
-impl Mul for Cx {
-    type Output = Cx;
+impl<M: Mode> Mul for Cx<M> {
+    type Output = Cx<M>;
     #[inline(always)]
-    fn mul(self, o: Cx) -> Cx {
-        Cx {
-            re: lanes(|l| self.re[l] * o.re[l] - self.im[l] * o.im[l]),
-            im: lanes(|l| self.re[l] * o.im[l] + self.im[l] * o.re[l]),
-        }
+    fn mul(self, o: Cx<M>) -> Cx<M> {
+        Cx::new(
+            lanes(|l| M::madd(self.re[l], o.re[l], -(self.im[l] * o.im[l]))),
+            lanes(|l| M::madd(self.re[l], o.im[l], self.im[l] * o.re[l])),
+        )
     }
 }
 
-impl Mul<f64> for Cx {
-    type Output = Cx;
+impl<M: Mode> Mul<f64> for Cx<M> {
+    type Output = Cx<M>;
     #[inline(always)]
-    fn mul(self, r: f64) -> Cx {
-        Cx { re: lanes(|l| self.re[l] * r), im: lanes(|l| self.im[l] * r) }
+    fn mul(self, r: f64) -> Cx<M> {
+        Cx::new(lanes(|l| self.re[l] * r), lanes(|l| self.im[l] * r))
     }
 }
 
-impl Add<f64> for Cx {
-    type Output = Cx;
+impl<M: Mode> Add<f64> for Cx<M> {
+    type Output = Cx<M>;
     #[inline(always)]
-    fn add(self, r: f64) -> Cx {
-        Cx { re: lanes(|l| self.re[l] + r), im: self.im }
+    fn add(self, r: f64) -> Cx<M> {
+        Cx::new(lanes(|l| self.re[l] + r), self.im)
     }
 }
 
-impl Neg for Cx {
-    type Output = Cx;
+impl<M: Mode> Neg for Cx<M> {
+    type Output = Cx<M>;
     #[inline(always)]
-    fn neg(self) -> Cx {
-        Cx { re: lanes(|l| -self.re[l]), im: lanes(|l| -self.im[l]) }
+    fn neg(self) -> Cx<M> {
+        Cx::new(lanes(|l| -self.re[l]), lanes(|l| -self.im[l]))
     }
 }
 
-impl Arith for Cx {
+impl<M: Mode> Arith for Cx<M> {
     #[inline(always)]
-    fn mul_i(self) -> Cx {
-        Cx { re: lanes(|l| -self.im[l]), im: self.re }
+    fn mul_i(self) -> Cx<M> {
+        Cx::new(lanes(|l| -self.im[l]), self.re)
     }
     #[inline(always)]
-    fn recip(self) -> Cx {
+    fn recip(self) -> Cx<M> {
         self.recip_checked().0
     }
 }
@@ -448,10 +543,11 @@ impl Plan {
     }
 
     /// Assembles and solves one block; `false` on any anomaly. On an x86-64
-    /// CPU with AVX2 (checked at run time, once) the block runs as a copy of
-    /// the same code compiled for AVX2: twice the lanes per instruction of the
-    /// baseline SSE2. Both copies do the same IEEE operations in the same order
-    /// (no fused multiply–add is enabled), so their results are bit-identical.
+    /// CPU with AVX2 and FMA (checked at run time, once) the block runs as a
+    /// copy of the same code compiled for them: twice the lanes per instruction
+    /// of the baseline SSE2, and a product followed by a sum as one fused
+    /// multiply–add (one rounding instead of two, so the copies agree to the
+    /// last bits, not bit for bit).
     #[inline]
     fn block<const FULL: bool>(&self, work: &mut SweepWork, phasors: Phasors) -> bool {
         match work.isa {
@@ -463,26 +559,31 @@ impl Plan {
     }
 
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     #[inline(never)]
     fn block_avx2<const FULL: bool>(&self, work: &mut SweepWork, phasors: Phasors) -> bool {
-        self.block_body::<FULL>(work, phasors)
+        self.block_body::<FULL, Fused>(work, phasors)
     }
 
     #[inline(never)]
     fn block_baseline<const FULL: bool>(&self, work: &mut SweepWork, phasors: Phasors) -> bool {
-        self.block_body::<FULL>(work, phasors)
+        self.block_body::<FULL, Plain>(work, phasors)
     }
 
     #[inline(always)]
-    fn block_body<const FULL: bool>(&self, work: &mut SweepWork, phasors: Phasors) -> bool {
+    fn block_body<const FULL: bool, M: Mode>(&self, work: &mut SweepWork, phasors: Phasors) -> bool {
         let omega = work.omega;
         let w2 = lanes(|l| omega[l] * omega[l]);
         let n = self.len();
         let SweepWork { diag, off, inv_d, du, du2, x, swapped, steps, base, jump, .. } = work;
+        let (diag, off, steps) = (in_mode::<Plain, M>(diag), in_mode::<Plain, M>(off), in_mode::<Plain, M>(steps));
+        let (inv_d, du, du2, x) =
+            (in_mode::<Plain, M>(inv_d), in_mode::<Plain, M>(du), in_mode::<Plain, M>(du2), in_mode::<Plain, M>(x));
         // Frequency-independent part and masses.
         for ((d, d0), m) in diag.iter_mut().zip(&self.diag0).zip(&self.diag2) {
-            *d = Cx { re: lanes(|l| d0.re + w2[l] * m), im: [d0.im; LANES] };
+            // Not fused: k − mω² must cancel to exactly zero at an undamped
+            // resonance on the grid, as on the scalar path, to be reported.
+            *d = Cx::new(lanes(|l| d0.re + w2[l] * m), [d0.im; LANES]);
         }
         for (o, o0) in off.iter_mut().zip(&self.off0) {
             *o = Cx::splat(*o0);
@@ -490,7 +591,7 @@ impl Plan {
         // Layers: one x·cot x, x·csc x per layer and lane, scaled per slice.
         for (((g, step), base), jump) in self.layers.iter().zip(steps.iter()).zip(base.iter_mut()).zip(jump.iter()) {
             let a = g.rod.slowness;
-            let xs = Cx { re: lanes(|l| omega[l] * a.re), im: lanes(|l| omega[l] * a.im) };
+            let xs: Cx<M> = Cx::new(lanes(|l| omega[l] * a.re), lanes(|l| omega[l] * a.im));
             let z = match phasors {
                 Phasors::PerLane => {
                     let mut z = Cx::ZERO;
@@ -529,7 +630,7 @@ impl Plan {
             }
         }
         for m in &self.mats {
-            let mw2 = Cx { re: lanes(|l| m.mass * w2[l]), im: [0.0; LANES] };
+            let mw2: Cx<M> = Cx::new(lanes(|l| m.mass * w2[l]), [0.0; LANES]);
             let (k11, k12) = mat_kernel(Cx::splat(m.ki), mw2);
             diag[m.top] = diag[m.top] + k11;
             diag[m.top + 1] = diag[m.top + 1] + k11;
@@ -554,7 +655,7 @@ impl Plan {
         // The cone floor's S(ω) = K − ω²ΔM + iωC per lane.
         let cone = self
             .cone
-            .map(|c| Cx { re: lanes(|l| c.stiffness - w2[l] * c.added_mass), im: lanes(|l| omega[l] * c.damping) });
+            .map(|c| Cx::<M>::new(lanes(|l| c.stiffness - w2[l] * c.added_mass), lanes(|l| omega[l] * c.damping)));
         if let Some(s) = cone {
             diag[n - 1] = diag[n - 1] + s;
         }
@@ -586,18 +687,20 @@ impl Plan {
                 let swap: [bool; LANES] = std::array::from_fn(|i| ad[i] < al[i]);
                 if !swap.iter().any(|&s| s) {
                     // No lane interchanges rows (the common case).
-                    let (inv, good) = cd.recip_checked();
-                    let mult = l * inv;
+                    // mult = l/cd = (l·conj cd)/|cd|²: the product does not
+                    // wait for the division.
+                    let (r, good) = cd.inverse_norm_sqr();
+                    let mult = l.mul_conj(cd).scale(r);
                     ok = std::array::from_fn(|i| ok[i] & good[i]);
                     if FULL {
-                        inv_d[k] = inv;
+                        inv_d[k] = cd.conj().scale(r);
                         du[k] = cu;
                         x[k] = cb;
                         swapped[k] = false;
                     }
-                    cd = d1 - mult * cu;
+                    cd = d1.sub_mul(mult, cu);
                     cu = u1;
-                    cb = b1 - mult * cb;
+                    cb = b1.sub_mul(mult, cb);
                     continue;
                 }
                 let (inv, good) = Cx::select(&swap, l, cd).recip_checked();
@@ -616,9 +719,9 @@ impl Plan {
                     x[k] = t_b;
                     swapped[k] = true;
                 }
-                cd = b_d - mult * t_u;
-                cu = b_u - mult * t_u2;
-                cb = b_b - mult * t_b;
+                cd = b_d.sub_mul(mult, t_u);
+                cu = b_u.sub_mul(mult, t_u2);
+                cb = b_b.sub_mul(mult, t_b);
             }
             let (inv, good) = cd.recip_checked();
             ok = std::array::from_fn(|i| ok[i] & good[i]);
@@ -640,7 +743,7 @@ impl Plan {
         if !ok.iter().take(LANES).all(|&g| g) {
             return false;
         }
-        let iw = Cx { re: [0.0; LANES], im: omega };
+        let iw: Cx<M> = Cx::new([0.0; LANES], omega);
         let (force, velocity) = if let Some(s) = cone {
             (s * last, iw * last)
         } else if dashpot {
@@ -653,7 +756,7 @@ impl Plan {
             let f = if m == 0 { Cx::splat(self.loads[0]) } else { Cx::splat(self.loads[m]) - off[m - 1] * last };
             (f, f * (1.0 / self.rock_impedance))
         };
-        work.floor = [force, velocity, iw * velocity];
+        work.floor = [force.to(), velocity.to(), (iw * velocity).to()];
         let mut check = force.sum(LANES) + velocity.sum(LANES);
         if FULL {
             check += work.x.iter().map(|u| u.sum(LANES)).sum::<f64>();
@@ -720,29 +823,30 @@ track cone {
 }
 ";
 
-    fn run(plan: &Plan, hz: &[f64], isa: Isa, full: bool) -> Vec<u64> {
+    /// Per frequency: every displacement (with `full`), the floor force and
+    /// acceleration.
+    fn run(plan: &Plan, hz: &[f64], isa: Isa, full: bool) -> Vec<Vec<Complex64>> {
         let mut work = plan.sweep_work();
         work.isa = isa;
-        let mut bits = Vec::new();
-        let mut push = |c: Complex64| bits.extend([c.re.to_bits(), c.im.to_bits()]);
+        let mut out = Vec::new();
         if full {
             plan.sweep(hz, &mut work, |_, r| {
-                r.displacement.iter().for_each(|&u| push(u));
-                push(r.floor.force);
-                push(r.floor.acceleration);
+                let mut v = r.displacement.to_vec();
+                v.extend([r.floor.force, r.floor.acceleration]);
+                out.push(v);
             })
         } else {
-            plan.sweep_floor(hz, &mut work, |_, f| {
-                push(f.force);
-                push(f.acceleration);
-            })
+            plan.sweep_floor(hz, &mut work, |_, f| out.push(vec![f.force, f.acceleration]))
         }
         .unwrap();
-        bits
+        out
     }
 
+    /// The AVX2 copy rounds a product and a sum once (fused multiply–add)
+    /// where the baseline rounds twice, so the two differ by rounding only;
+    /// each copy on its own is deterministic.
     #[test]
-    fn every_instruction_set_gives_bit_identical_results() {
+    fn every_instruction_set_gives_the_same_results() {
         let checked = check(TRACKS, &Registry::builtin(), Plugins::Unsupported);
         assert!(!checked.has_errors(), "{:#?}", checked.diagnostics);
         let model = checked.model.unwrap();
@@ -754,17 +858,30 @@ track cone {
             Isa::Avx2,
         ];
         let available: Vec<Isa> = isas.into_iter().filter(|&i| i == Isa::Baseline || Isa::detect() == i).collect();
+        let mut diffs = Vec::new();
         for track in &model.tracks {
             let plan = Plan::new(track).unwrap();
             for hz in [&uniform, &log] {
                 for full in [false, true] {
                     let reference = run(&plan, hz, Isa::Baseline, full);
                     for &isa in &available {
-                        assert!(run(&plan, hz, isa, full) == reference, "{} {isa:?} full={full}", track.name);
+                        let got = run(&plan, hz, isa, full);
+                        assert!(got == run(&plan, hz, isa, full), "{isa:?} is not deterministic");
+                        for (a, b) in got.iter().zip(&reference) {
+                            let scale = b.iter().map(|z| z.norm()).fold(0.0, f64::max);
+                            let diff = a.iter().zip(b).map(|(x, y)| (x - y).norm()).fold(0.0, f64::max);
+                            diffs.push(diff / scale);
+                        }
                     }
                 }
             }
         }
-        eprintln!("instruction sets compared: {available:?}");
+        diffs.sort_by(f64::total_cmp);
+        let (median, worst) = (diffs[diffs.len() / 2], diffs[diffs.len() - 1]);
+        eprintln!("instruction sets compared: {available:?}; relative difference median {median:.1e}, max {worst:.1e}");
+        // The largest differences are on the dashpot floor at 1–3 Hz, where the
+        // chain nearly floats (K → singular as ω → 0) and rounding is amplified.
+        assert!(median < 1e-14, "{median:e}");
+        assert!(worst < 1e-10, "{worst:e}");
     }
 }

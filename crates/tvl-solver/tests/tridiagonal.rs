@@ -211,16 +211,20 @@ fn pivoted_tridiagonal_matches_dense_lu_on_random_chains() {
     assert!(stats.thomas_failures > 100, "{}", stats.thomas_failures);
     assert!(stats.systems >= 4000);
     assert!(zero_diagonals > 300, "the test must hit exact resonances: {zero_diagonals}");
-    assert!(stats.max_sweep_vs_scalar < 1e-12, "{:e}", stats.max_sweep_vs_scalar);
+    // The block may round differently (fused multiply–adds in its AVX2 copy);
+    // at these exact resonances that is amplified as much as between the
+    // pivoted and the dense LU, and held to the same bound.
+    assert!(stats.max_sweep_vs_scalar < 1e-9, "{:e}", stats.max_sweep_vs_scalar);
 }
 
 /// The block sweep (8 frequencies at a time, assembly fused into the pivoted
 /// elimination, lanes that interchange rows next to lanes that do not) against
 /// the scalar path frequency by frequency, with and without back substitution,
 /// on 500 random chains over a uniform grid through an exact resonance. The
-/// two differ by rounding only: the block forms e^{−iωa} from a table and sums
-/// areas in another order, which the systems' condition (up to ~10^5 at the
-/// exact resonances) amplifies; the bound is the one the dense LU is held to.
+/// two differ by rounding only: the block forms e^{−iωa} from a table, sums
+/// areas in another order and (in its AVX2 copy) fuses multiply–adds, which
+/// the systems' condition (up to ~10^5 at the exact resonances) amplifies; the
+/// bound is the one the dense LU is held to.
 #[test]
 fn block_sweeps_match_the_scalar_path_on_random_chains() {
     let norm = |v: &[Complex64]| v.iter().map(|z| z.norm()).fold(0.0, f64::max);
@@ -261,7 +265,7 @@ fn block_sweeps_match_the_scalar_path_on_random_chains() {
     );
     assert!(points > 10_000, "{points}");
     assert!(f50 < 1e-14 && g50 < 1e-14, "{f50:e} {g50:e}");
-    assert!(f99 < 1e-12, "{f99:e}");
+    assert!(f99 < 1e-11, "{f99:e}");
     assert!(fmax < 1e-9 && gmax < 1e-9, "{fmax:e} {gmax:e}");
 }
 
