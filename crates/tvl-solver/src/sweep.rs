@@ -126,8 +126,21 @@ pub(crate) struct Cx<M: Mode = Plain> {
     mode: PhantomData<M>,
 }
 
+/// `[f(0), …, f(LANES − 1)]`. A plain loop rather than `std::array::from_fn`,
+/// which was not always inlined: its copy outside the AVX2 block ran the
+/// closures without AVX2 and FMA (the fused multiply–adds became calls).
 #[inline(always)]
 fn lanes(f: impl Fn(usize) -> f64) -> Re {
+    let mut r = [0.0; LANES];
+    for (l, v) in r.iter_mut().enumerate() {
+        *v = f(l);
+    }
+    r
+}
+
+/// `[f(0), …, f(LANES − 1)]` for a per-lane condition.
+#[inline(always)]
+fn mask(f: impl Fn(usize) -> bool) -> [bool; LANES] {
     std::array::from_fn(f)
 }
 
@@ -216,7 +229,7 @@ impl<M: Mode> Cx<M> {
     #[inline(always)]
     fn inverse_norm_sqr(self) -> (Re, [bool; LANES]) {
         let s = lanes(|l| M::madd(self.re[l], self.re[l], self.im[l] * self.im[l]));
-        let ok = std::array::from_fn(|l| s[l] >= f64::MIN_POSITIVE && s[l] <= f64::MAX);
+        let ok = mask(|l| s[l] >= f64::MIN_POSITIVE && s[l] <= f64::MAX);
         (lanes(|l| 1.0 / s[l]), ok)
     }
 
@@ -384,6 +397,11 @@ impl<'w> Block<'w> {
         for (l, o) in out[..self.len].iter_mut().enumerate() {
             *o = Complex64::new(x.re[l], x.im[l]);
         }
+    }
+
+    /// Σ over the block's frequencies of |F_floor|², |v_t|² and |a_t|².
+    pub fn floor_energy(&self) -> [f64; 3] {
+        self.work.floor.map(|q| (0..self.len).map(|l| q.re[l] * q.re[l] + q.im[l] * q.im[l]).sum())
     }
 
     /// The floor quantities at lane `l`.
@@ -608,9 +626,7 @@ impl Plan {
                     step.mul_c(*base)
                 }
             };
-            let small: [bool; LANES] = std::array::from_fn(|l| {
-                xs.re[l] * xs.re[l] + xs.im[l] * xs.im[l] < ROD_SERIES_BELOW * ROD_SERIES_BELOW
-            });
+            let small = mask(|l| xs.re[l] * xs.re[l] + xs.im[l] * xs.im[l] < ROD_SERIES_BELOW * ROD_SERIES_BELOW);
             let (xcot, xcsc) = if small.iter().all(|&s| s) {
                 x_cot_csc_series_kernel(xs)
             } else if !small.iter().any(|&s| s) {
@@ -684,14 +700,14 @@ impl Plan {
                 let u1 = if k + 2 < m { off[k + 1] } else { Cx::ZERO };
                 let b1 = Cx::splat(self.loads[k + 1]);
                 let (ad, al) = (cd.cabs1(), l.cabs1());
-                let swap: [bool; LANES] = std::array::from_fn(|i| ad[i] < al[i]);
+                let swap = mask(|i| ad[i] < al[i]);
                 if !swap.iter().any(|&s| s) {
                     // No lane interchanges rows (the common case).
                     // mult = l/cd = (l·conj cd)/|cd|²: the product does not
                     // wait for the division.
                     let (r, good) = cd.inverse_norm_sqr();
                     let mult = l.mul_conj(cd).scale(r);
-                    ok = std::array::from_fn(|i| ok[i] & good[i]);
+                    ok = mask(|i| ok[i] & good[i]);
                     if FULL {
                         inv_d[k] = cd.conj().scale(r);
                         du[k] = cu;
@@ -711,7 +727,7 @@ impl Plan {
                 let b_d = Cx::select(&swap, cu, d1);
                 let b_u = Cx::select(&swap, Cx::ZERO, u1);
                 let b_b = Cx::select(&swap, cb, b1);
-                ok = std::array::from_fn(|i| ok[i] & good[i]);
+                ok = mask(|i| ok[i] & good[i]);
                 if FULL {
                     inv_d[k] = inv;
                     du[k] = t_u;
@@ -724,7 +740,7 @@ impl Plan {
                 cb = b_b.sub_mul(mult, t_b);
             }
             let (inv, good) = cd.recip_checked();
-            ok = std::array::from_fn(|i| ok[i] & good[i]);
+            ok = mask(|i| ok[i] & good[i]);
             last = cb * inv;
             if FULL {
                 x[m - 1] = last;
