@@ -5,6 +5,9 @@
 use std::collections::HashMap;
 use std::f64::consts::PI;
 
+/// Names a node may not take: its CSV columns would be the floor's.
+const FLOOR_COLUMNS: [&str; 2] = ["floor_force", "floor_velocity"];
+
 use crate::diagnostic::{closest, Code, Diagnostic, Span};
 use crate::ir::{self, Bands, ComponentKind, Coupling, Grid, MatMass, SourceId, Stiffness};
 use crate::registry::{KindSchema, NeedsSpread, Origin, ParamSchema, ParamType, Registry};
@@ -1298,6 +1301,20 @@ fn lower_track(
                     ok = false;
                 } else {
                     comp_names.insert(name.text.clone(), name.span);
+                }
+                if let Some(column) = FLOOR_COLUMNS.iter().find(|c| **c == name.text) {
+                    // SPEC §4: the CSV has `<node>_re` per node and `floor_force_re`,
+                    // `floor_velocity_re` for the floor; this node's would repeat them.
+                    cx.push(
+                        Diagnostic::new(
+                            Code::DuplicateName,
+                            name.span,
+                            format!("a component named `{column}` would repeat the CSV columns `{column}_re`, `{column}_im` of the floor"),
+                        )
+                        .with_label("name of the floor's columns")
+                        .with_help(format!("rename it, e.g. `{column}_node`")),
+                    );
+                    ok = false;
                 }
                 let owner = format!("`{} {}`", kind.text, name.text);
                 let at = kind.span.join(name.span);
