@@ -113,10 +113,10 @@ pub struct Plan {
     pub(crate) externals: Vec<usize>,
     /// The floor of `coupling=cone`.
     pub(crate) cone: Option<ConeFloor>,
-    /// A load carried down the elimination that is this small (10^−200 of the
-    /// largest applied load, and above the subnormal range) is taken as zero:
-    /// nothing it leads to can show in an output (squared, as every level is,
-    /// it underflows to zero anyway).
+    /// A load carried down the elimination that is this small (10^−280 of the
+    /// largest applied load, and above the subnormal range) is taken as zero,
+    /// so that a long damped chain never computes with subnormal numbers: a
+    /// floor response below about 10^−280 of the load comes out as zero.
     pub(crate) negligible_load: f64,
 }
 
@@ -289,7 +289,7 @@ impl Plan {
         };
 
         let largest_load = loads.iter().map(|l| l.re.abs() + l.im.abs()).fold(0.0, f64::max);
-        let negligible_load = (largest_load * 1e-200).max(f64::MIN_POSITIVE * 2f64.powi(64));
+        let negligible_load = (largest_load * 1e-280).max(f64::MIN_POSITIVE * 2f64.powi(64));
         Ok(Plan {
             track: name(),
             source: track.source,

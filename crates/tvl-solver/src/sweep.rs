@@ -34,17 +34,20 @@ pub(crate) enum Isa {
 }
 
 impl Isa {
-    /// The best this CPU has (std caches the CPU query). `TVL_NO_AVX2` set in
+    /// The best this CPU has, decided once per process. `TVL_NO_AVX2` set in
     /// the environment forces the baseline, for comparison.
     pub(crate) fn detect() -> Isa {
-        #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2")
-            && std::is_x86_feature_detected!("fma")
-            && std::env::var_os("TVL_NO_AVX2").is_none()
-        {
-            return Isa::Avx2;
-        }
-        Isa::Baseline
+        static ISA: std::sync::OnceLock<Isa> = std::sync::OnceLock::new();
+        *ISA.get_or_init(|| {
+            #[cfg(target_arch = "x86_64")]
+            if std::is_x86_feature_detected!("avx2")
+                && std::is_x86_feature_detected!("fma")
+                && std::env::var_os("TVL_NO_AVX2").is_none()
+            {
+                return Isa::Avx2;
+            }
+            Isa::Baseline
+        })
     }
 }
 
@@ -59,7 +62,7 @@ pub fn instruction_set() -> &'static str {
 }
 
 /// Rows between two checks of the carried load for negligible lanes.
-const FLUSH_EVERY: usize = 8;
+const FLUSH_EVERY: usize = 4;
 
 /// Frequencies solved together in one block.
 pub const LANES: usize = 8;
@@ -359,7 +362,9 @@ pub struct SweepWork {
     scalar: crate::plan::Work,
     scratch: Vec<Complex64>,
     /// The instruction set of the blocks.
-    pub(crate) isa: Isa,
+    isa: Isa,
+    /// Blocks redone frequency by frequency on the scalar path.
+    fallbacks: usize,
 }
 
 /// One solved block of consecutive frequencies of a sweep.
@@ -411,6 +416,20 @@ impl<'w> Block<'w> {
     }
 }
 
+impl SweepWork {
+    /// Blocks this work space has seen redone frequency by frequency on the
+    /// scalar path (a pivot too small, a value not finite, a plugin error).
+    pub fn fallback_blocks(&self) -> usize {
+        self.fallbacks
+    }
+
+    /// Runs the blocks in the baseline instruction set whatever the CPU has
+    /// (for tests and comparisons).
+    pub fn use_baseline(&mut self) {
+        self.isa = Isa::Baseline;
+    }
+}
+
 impl Plan {
     /// Work space for [`Plan::sweep_blocks`], [`Plan::sweep`] and [`Plan::sweep_floor`].
     pub fn sweep_work(&self) -> SweepWork {
@@ -438,13 +457,15 @@ impl Plan {
             scalar: self.work(),
             scratch: vec![Complex64::new(0.0, 0.0); n],
             isa: Isa::detect(),
+            fallbacks: 0,
         }
     }
 
     /// Solves at every frequency of `frequencies_hz` (Hz, in the order given;
     /// fastest when ascending and uniformly spaced), handing each solved block to
     /// `sink` in order. Stops at the first error, which is the one at the lowest
-    /// index. Does not allocate.
+    /// index. Does not allocate, except the first time a work space serves a
+    /// full sweep (the factors a floor-only sweep does not need).
     pub fn sweep_blocks(
         &self,
         frequencies_hz: &[f64],
@@ -513,6 +534,7 @@ impl Plan {
             return Ok(());
         }
         let n = self.len();
+        assert_eq!(work.diag.len(), n, "a SweepWork serves the plan that made it");
         if FULL && work.x.len() != n {
             work.inv_d = vec![Cx::ZERO; n];
             work.du = vec![Cx::ZERO; n];
@@ -552,6 +574,7 @@ impl Plan {
             };
             work.base_omega = w0;
             if !self.block::<FULL>(work, phasors) {
+                work.fallbacks += 1;
                 work.base_age = usize::MAX;
                 self.block_scalar::<FULL>(work, len)?;
             }
@@ -561,7 +584,7 @@ impl Plan {
     }
 
     /// Assembles and solves one block; `false` on any anomaly. On an x86-64
-    /// CPU with AVX2 and FMA (checked at run time, once) the block runs as a
+    /// CPU with AVX2 and FMA (checked once per process) the block runs as a
     /// copy of the same code compiled for them: twice the lanes per instruction
     /// of the baseline SSE2, and a product followed by a sum as one fused
     /// multiply–add (one rounding instead of two, so the copies agree to the
@@ -570,7 +593,8 @@ impl Plan {
     fn block<const FULL: bool>(&self, work: &mut SweepWork, phasors: Phasors) -> bool {
         match work.isa {
             #[cfg(target_arch = "x86_64")]
-            // SAFETY: `Isa::Avx2` is only chosen on a CPU with AVX2 (`Isa::detect`).
+            // SAFETY: `work.isa` is private and set only from `Isa::detect`, which
+            // gives `Isa::Avx2` only on a CPU with both AVX2 and FMA.
             Isa::Avx2 => unsafe { self.block_avx2::<FULL>(work, phasors) },
             Isa::Baseline => self.block_baseline::<FULL>(work, phasors),
         }
@@ -703,13 +727,15 @@ impl Plan {
                 let swap = mask(|i| ad[i] < al[i]);
                 if !swap.iter().any(|&s| s) {
                     // No lane interchanges rows (the common case).
-                    // mult = l/cd = (l·conj cd)/|cd|²: the product does not
-                    // wait for the division.
+                    // mult = l/cd. Fused: (l·conj cd)/|cd|², so the product
+                    // does not wait for the division; plain: l·(1/cd), the
+                    // scalar path's exact operations.
                     let (r, good) = cd.inverse_norm_sqr();
-                    let mult = l.mul_conj(cd).scale(r);
+                    let inv = cd.conj().scale(r);
+                    let mult = if M::FUSED { l.mul_conj(cd).scale(r) } else { l * inv };
                     ok = mask(|i| ok[i] & good[i]);
                     if FULL {
-                        inv_d[k] = cd.conj().scale(r);
+                        inv_d[k] = inv;
                         du[k] = cu;
                         x[k] = cb;
                         swapped[k] = false;
@@ -840,21 +866,20 @@ track cone {
 ";
 
     /// Per frequency: every displacement (with `full`), the floor force and
-    /// acceleration.
-    fn run(plan: &Plan, hz: &[f64], isa: Isa, full: bool) -> Vec<Vec<Complex64>> {
+    /// acceleration, as three groups.
+    fn run(plan: &Plan, hz: &[f64], isa: Isa, full: bool) -> Vec<[Vec<Complex64>; 3]> {
         let mut work = plan.sweep_work();
         work.isa = isa;
         let mut out = Vec::new();
         if full {
             plan.sweep(hz, &mut work, |_, r| {
-                let mut v = r.displacement.to_vec();
-                v.extend([r.floor.force, r.floor.acceleration]);
-                out.push(v);
+                out.push([r.displacement.to_vec(), vec![r.floor.force], vec![r.floor.acceleration]])
             })
         } else {
-            plan.sweep_floor(hz, &mut work, |_, f| out.push(vec![f.force, f.acceleration]))
+            plan.sweep_floor(hz, &mut work, |_, f| out.push([vec![], vec![f.force], vec![f.acceleration]]))
         }
         .unwrap();
+        assert_eq!(work.fallback_blocks(), 0, "every block ran on the block path");
         out
     }
 
@@ -863,27 +888,26 @@ track cone {
     /// each copy on its own is deterministic.
     #[test]
     fn every_instruction_set_gives_the_same_results() {
-        let checked = check(TRACKS, &Registry::builtin(), Plugins::Unsupported);
-        assert!(!checked.has_errors(), "{:#?}", checked.diagnostics);
-        let model = checked.model.unwrap();
-        let uniform: Vec<f64> = (0..1000).map(|i| 0.5 + 0.997 * i as f64).collect();
-        let log: Vec<f64> = (0..300).map(|i| 10f64.powf(i as f64 / 60.0)).collect();
-        let isas = [
-            Isa::Baseline,
-            #[cfg(target_arch = "x86_64")]
-            Isa::Avx2,
-        ];
-        let available: Vec<Isa> = isas.into_iter().filter(|&i| i == Isa::Baseline || Isa::detect() == i).collect();
-        let mut diffs = Vec::new();
-        for track in &model.tracks {
-            let plan = Plan::new(track).unwrap();
-            for hz in [&uniform, &log] {
-                for full in [false, true] {
-                    let reference = run(&plan, hz, Isa::Baseline, full);
-                    for &isa in &available {
-                        let got = run(&plan, hz, isa, full);
-                        assert!(got == run(&plan, hz, isa, full), "{isa:?} is not deterministic");
-                        for (a, b) in got.iter().zip(&reference) {
+        #[cfg(target_arch = "x86_64")]
+        if Isa::detect() == Isa::Avx2 {
+            let checked = check(TRACKS, &Registry::builtin(), Plugins::Unsupported);
+            assert!(!checked.has_errors(), "{:#?}", checked.diagnostics);
+            let model = checked.model.unwrap();
+            let uniform: Vec<f64> = (0..1000).map(|i| 0.5 + 0.997 * i as f64).collect();
+            let log: Vec<f64> = (0..300).map(|i| 10f64.powf(i as f64 / 60.0)).collect();
+            // Per group (displacements, force, acceleration) and frequency: the
+            // largest difference relative to the group's largest value.
+            let mut diffs = Vec::new();
+            for track in &model.tracks {
+                let plan = Plan::new(track).unwrap();
+                for hz in [&uniform, &log] {
+                    for full in [false, true] {
+                        let reference = run(&plan, hz, Isa::Baseline, full);
+                        let got = run(&plan, hz, Isa::Avx2, full);
+                        assert!(got == run(&plan, hz, Isa::Avx2, full), "the AVX2 copy is not deterministic");
+                        for (a, b) in
+                            got.iter().flatten().zip(reference.iter().flatten()).filter(|(a, _)| !a.is_empty())
+                        {
                             let scale = b.iter().map(|z| z.norm()).fold(0.0, f64::max);
                             let diff = a.iter().zip(b).map(|(x, y)| (x - y).norm()).fold(0.0, f64::max);
                             diffs.push(diff / scale);
@@ -891,13 +915,17 @@ track cone {
                     }
                 }
             }
+            diffs.sort_by(f64::total_cmp);
+            let (median, worst) = (diffs[diffs.len() / 2], diffs[diffs.len() - 1]);
+            eprintln!("AVX2 against baseline: relative difference median {median:.1e}, max {worst:.1e}");
+            // The largest differences are on the dashpot floor at 1–3 Hz, where
+            // the chain nearly floats (K → singular as ω → 0) and rounding is
+            // amplified; elsewhere they are a few ulps.
+            assert!(worst > 0.0, "the copies cannot round identically everywhere");
+            assert!(median < 1e-14, "{median:e}");
+            assert!(worst < 1e-10, "{worst:e}");
+        } else {
+            eprintln!("this CPU runs only the baseline copy; nothing to compare");
         }
-        diffs.sort_by(f64::total_cmp);
-        let (median, worst) = (diffs[diffs.len() / 2], diffs[diffs.len() - 1]);
-        eprintln!("instruction sets compared: {available:?}; relative difference median {median:.1e}, max {worst:.1e}");
-        // The largest differences are on the dashpot floor at 1–3 Hz, where the
-        // chain nearly floats (K → singular as ω → 0) and rounding is amplified.
-        assert!(median < 1e-14, "{median:e}");
-        assert!(worst < 1e-10, "{worst:e}");
     }
 }

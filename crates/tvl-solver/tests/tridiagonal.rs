@@ -95,6 +95,7 @@ struct Stats {
     max_residual: f64,
     max_vs_dense: f64,
     max_sweep_vs_scalar: f64,
+    max_baseline_vs_scalar: f64,
     thomas_failures: usize,
 }
 
@@ -170,13 +171,26 @@ fn check(track: &Track, hz: f64, stats: &mut Stats) {
     assert!(vs_dense < 1e-9, "vs dense {vs_dense:e} at {hz} Hz for {track:#?}");
     // The plan's scalar and block paths solve the same system.
     let scalar = plan.solve_at(omega, &mut work).unwrap().displacement.to_vec();
-    let mut sweep = plan.sweep_work();
-    let mut swept = vec![];
-    plan.sweep(&[hz], &mut sweep, |_, r| swept = r.displacement.to_vec()).unwrap();
     let d1: Vec<Complex64> = scalar[..n].iter().zip(&x).map(|(a, b)| a - b).collect();
-    let d2: Vec<Complex64> = swept.iter().zip(&scalar).map(|(a, b)| a - b).collect();
     assert!(norm(&d1) <= 1e-15 * norm(&x), "scalar path differs");
-    stats.max_sweep_vs_scalar = stats.max_sweep_vs_scalar.max(norm(&d2) / norm(&scalar));
+    // The block path: the baseline copy does the scalar path's operations (so
+    // agrees to rounding of the phasor alone, here none: one frequency per
+    // block is seeded directly), the CPU's best copy may fuse multiply–adds.
+    for baseline in [true, false] {
+        let mut sweep = plan.sweep_work();
+        if baseline {
+            sweep.use_baseline();
+        }
+        let mut swept = vec![];
+        plan.sweep(&[hz], &mut sweep, |_, r| swept = r.displacement.to_vec()).unwrap();
+        let d2: Vec<Complex64> = swept.iter().zip(&scalar).map(|(a, b)| a - b).collect();
+        let rel = norm(&d2) / norm(&scalar);
+        if baseline {
+            stats.max_baseline_vs_scalar = stats.max_baseline_vs_scalar.max(rel);
+        } else {
+            stats.max_sweep_vs_scalar = stats.max_sweep_vs_scalar.max(rel);
+        }
+    }
     stats.systems += 1;
     stats.max_residual = stats.max_residual.max(rel_residual);
     stats.max_vs_dense = stats.max_vs_dense.max(vs_dense);
@@ -205,15 +219,21 @@ fn pivoted_tridiagonal_matches_dense_lu_on_random_chains() {
     println!(
         "{} systems ({zero_diagonals} with an exactly zero diagonal entry, {} where plain Thomas gives \
          non-finite values): max relative residual {:.2e}, max difference from dense LU {:.2e}, block sweep vs \
-         scalar {:.2e}",
-        stats.systems, stats.thomas_failures, stats.max_residual, stats.max_vs_dense, stats.max_sweep_vs_scalar
+         scalar {:.2e} (baseline copy {:.2e})",
+        stats.systems,
+        stats.thomas_failures,
+        stats.max_residual,
+        stats.max_vs_dense,
+        stats.max_sweep_vs_scalar,
+        stats.max_baseline_vs_scalar
     );
     assert!(stats.thomas_failures > 100, "{}", stats.thomas_failures);
     assert!(stats.systems >= 4000);
     assert!(zero_diagonals > 300, "the test must hit exact resonances: {zero_diagonals}");
-    // The block may round differently (fused multiply–adds in its AVX2 copy);
-    // at these exact resonances that is amplified as much as between the
-    // pivoted and the dense LU, and held to the same bound.
+    // The baseline copy rounds as the scalar path does; the AVX2 copy fuses
+    // multiply–adds, which at these exact resonances is amplified as much as
+    // the difference between the pivoted and the dense LU, and held to its bound.
+    assert!(stats.max_baseline_vs_scalar < 1e-12, "{:e}", stats.max_baseline_vs_scalar);
     assert!(stats.max_sweep_vs_scalar < 1e-9, "{:e}", stats.max_sweep_vs_scalar);
 }
 
@@ -230,6 +250,7 @@ fn block_sweeps_match_the_scalar_path_on_random_chains() {
     let norm = |v: &[Complex64]| v.iter().map(|z| z.norm()).fold(0.0, f64::max);
     let mut rng = Rng(0x2545_f491_4f6c_dd1d);
     let (mut full, mut floor) = (Vec::new(), Vec::new());
+    let (mut blocks, mut fallbacks) = (0, 0);
     for _ in 0..500 {
         let (track, f_res) = random_chain(&mut rng);
         let plan = Plan::new(&track).unwrap();
@@ -251,7 +272,13 @@ fn block_sweeps_match_the_scalar_path_on_random_chains() {
             floor.push((r.force - f).norm() / f.norm());
         })
         .unwrap();
+        blocks += 2 * grid.len().div_ceil(tvl_solver::LANES);
+        fallbacks += sweep.fallback_blocks();
     }
+    // Most blocks must have run on the block path (the rest, at exact
+    // resonances, on the scalar one), or the comparison would be empty.
+    println!("{fallbacks} of {blocks} blocks fell back to the scalar path");
+    assert!(fallbacks * 4 < blocks, "{fallbacks} of {blocks}");
     let quantile = |v: &mut Vec<f64>, q: f64| {
         v.sort_by(f64::total_cmp);
         v[((v.len() - 1) as f64 * q) as usize]
@@ -271,9 +298,9 @@ fn block_sweeps_match_the_scalar_path_on_random_chains() {
 
 /// Down 400 m of damped soil the load reaching the floor falls from 10^−7 of
 /// the applied one at 10 Hz to far below 10^−300 at 500 Hz. The block sweep
-/// sets a carried load under 10^−200 of the applied one to zero (so it never
-/// computes with subnormal numbers); above that it must equal the scalar
-/// path, and below it give a floor force as negligible and finite.
+/// sets a carried load under 10^−280 of the applied one to zero (so it never
+/// computes with subnormal numbers); above 10^−270 it must equal the scalar
+/// path, and below give a floor force as negligible and finite.
 #[test]
 fn a_load_that_dies_out_down_a_long_chain_is_negligible_not_slow() {
     let mut text = String::from("track deep {\n  mass m mass=300kg\n  spread angle=0deg area=1m2\n");
@@ -290,12 +317,12 @@ fn a_load_that_dies_out_down_a_long_chain_is_negligible_not_slow() {
     plan.sweep_floor(&grid, &mut sweep, |i, floor| {
         let exact = plan.floor_at(TAU * grid[i], &mut work).unwrap().force;
         assert!(floor.force.re.is_finite() && floor.force.im.is_finite());
-        if exact.norm() > 1e-190 * 1e3 {
+        if exact.norm() > 1e-270 * 1e3 {
             let rel = (floor.force - exact).norm() / exact.norm();
             assert!(rel < 1e-9, "{} Hz: {rel:e}", grid[i]);
             compared += 1;
         } else {
-            assert!(floor.force.norm() < 1e-190 * 1e3, "{} Hz: {}", grid[i], floor.force);
+            assert!(floor.force.norm() < 1e-270 * 1e3, "{} Hz: {}", grid[i], floor.force);
             negligible += 1;
         }
     })
