@@ -18,7 +18,7 @@ pub struct Source {
 /// Read and check one file. `Err` is an I/O problem (exit status 2).
 pub fn load(path: &Path, registry: &Registry, plugins: Plugins<'_>) -> Result<Source, String> {
     let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| format!("cannot read `{name}`: {}", io_reason(&e)))?;
+    let bytes = read_input(path).map_err(|e| format!("cannot read `{name}`: {}", io_reason(&e)))?;
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => Path::new(".").to_path_buf(),
@@ -27,8 +27,33 @@ pub fn load(path: &Path, registry: &Registry, plugins: Plugins<'_>) -> Result<So
     Ok(Source { name, text, checked, dir })
 }
 
+/// Largest .tvl file read, bytes (the hostile-input tests check 10 MB files).
+const MAX_INPUT: u64 = 256 << 20;
+
+/// Reads a .tvl file: a regular file (or a fifo such as `<(…)`, read to its
+/// end) of at most [`MAX_INPUT`] bytes; a device such as `/dev/zero` is refused.
+pub fn read_input(path: &Path) -> std::io::Result<Vec<u8>> {
+    use std::io::{Error, ErrorKind, Read};
+    use std::os::unix::fs::FileTypeExt;
+    let meta = std::fs::metadata(path)?;
+    let kind = meta.file_type();
+    if meta.is_dir() {
+        return Err(Error::from_raw_os_error(21));
+    }
+    if kind.is_char_device() || kind.is_block_device() || kind.is_socket() {
+        return Err(Error::new(ErrorKind::InvalidInput, "it is a device, not a file"));
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?.take(MAX_INPUT + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > MAX_INPUT {
+        return Err(Error::new(ErrorKind::FileTooLarge, format!("it is larger than {} MB", MAX_INPUT >> 20)));
+    }
+    Ok(bytes)
+}
+
 fn io_reason(e: &std::io::Error) -> String {
     match e.kind() {
+        std::io::ErrorKind::InvalidInput | std::io::ErrorKind::FileTooLarge => e.to_string(),
         std::io::ErrorKind::NotFound => "no such file".into(),
         std::io::ErrorKind::PermissionDenied => "permission denied".into(),
         _ if e.raw_os_error() == Some(21) => "it is a directory".into(),

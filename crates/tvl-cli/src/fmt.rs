@@ -81,7 +81,7 @@ fn formatted(name: &str, bytes: &[u8], env: &crate::Env) -> Option<(String, Stri
 
 fn file(path: &Path, args: &FmtArgs, env: &crate::Env) -> Result<Outcome, String> {
     let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| format!("cannot read `{name}`: {e}"))?;
+    let bytes = crate::files::read_input(path).map_err(|e| format!("cannot read `{name}`: {e}"))?;
     let Some((text, out)) = formatted(&name, &bytes, env) else {
         return Ok(Outcome::Invalid);
     };

@@ -61,6 +61,14 @@ pub struct Design {
 }
 
 pub fn run(args: &OptimizeArgs, env: &crate::Env) -> u8 {
+    let outputs: Vec<(&str, &std::path::Path)> = [("--output", &args.output), ("--plot", &args.plot)]
+        .into_iter()
+        .filter_map(|(flag, p)| p.as_deref().map(|p| (flag, p)))
+        .collect();
+    if let Err(msg) = output::check_outputs(&outputs, &[&args.file]) {
+        eprintln!("tvl: {msg}");
+        return 2;
+    }
     let src = match env.load_model(&args.file, "optimized") {
         Ok(s) => s,
         Err(code) => return code,

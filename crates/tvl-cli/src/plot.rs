@@ -70,6 +70,10 @@ pub enum Il {
 }
 
 pub fn run(args: &PlotArgs, env: &crate::Env) -> u8 {
+    if let Err(msg) = output::check_outputs(&[("--output", &args.output)], &[&args.file]) {
+        eprintln!("tvl: {msg}");
+        return 2;
+    }
     if let Some(ext) = args.output.extension() {
         if !ext.eq_ignore_ascii_case("svg") {
             eprintln!("tvl: `tvl plot` writes SVG only; name the output `….svg`, not `{}`", args.output.display());
@@ -120,6 +124,10 @@ pub fn run(args: &PlotArgs, env: &crate::Env) -> u8 {
         return 2;
     }
 
+    if let Err(msg) = crate::solve::spectra_fit(model, "`tvl plot`") {
+        eprintln!("tvl: {}: {msg}", src.name);
+        return 2;
+    }
     let solution = match tvl_solver::solve_model(model) {
         Ok(s) => s,
         Err(e) => {

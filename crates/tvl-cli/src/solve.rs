@@ -55,7 +55,32 @@ pub enum Quantity {
     Acc,
 }
 
+/// Complex values (nodes × frequencies over all tracks) an output that keeps
+/// every node at every frequency may hold: about 160 MB of spectra, and a JSON
+/// or CSV text of about 0.5 GB.
+pub const MAX_SPECTRA_VALUES: usize = 10_000_000;
+
+/// Refuses a solve that would keep more than [`MAX_SPECTRA_VALUES`] node
+/// values, naming what asked for them and what to do instead.
+pub fn spectra_fit(model: &tvl_parser::ir::Model, what: &str) -> Result<(), String> {
+    let values: usize =
+        model.tracks.iter().map(|t| t.nodes.len().saturating_mul(t.grid.len())).fold(0, usize::saturating_add);
+    if values <= MAX_SPECTRA_VALUES {
+        return Ok(());
+    }
+    Err(format!(
+        "{what} keeps every node at every frequency: {values} values ({} MB), above the limit of {MAX_SPECTRA_VALUES}; \
+         write the band table (`--format table`, or `--format csv --bands`), or use fewer frequencies or sublayers",
+        values.saturating_mul(16) >> 20
+    ))
+}
+
 pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
+    let outputs: Vec<(&str, &std::path::Path)> = args.output.iter().map(|p| ("--output", p.as_path())).collect();
+    if let Err(msg) = output::check_outputs(&outputs, &[&args.file]) {
+        eprintln!("tvl: {msg}");
+        return 2;
+    }
     let src = match env.load_model(&args.file, "solved") {
         Ok(s) => s,
         Err(code) => return code,
@@ -89,6 +114,17 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
     let roughness =
         model.excitations.iter().any(|e| matches!(e.kind, tvl_parser::ir::ExcitationKind::Roughness { .. }));
     let bands_only = !roughness && (args.format == Format::Table || (args.format == Format::Csv && args.bands));
+    if !bands_only {
+        let what = match args.format {
+            Format::Json => "`--format json`",
+            Format::Csv => "`--format csv`",
+            Format::Table => "a `roughness` excitation",
+        };
+        if let Err(msg) = spectra_fit(model, what) {
+            eprintln!("tvl: {}: {msg}", src.name);
+            return 2;
+        }
+    }
     let solved = if bands_only {
         tvl_solver::solve_model_bands(model, tvl_solver::SolveOptions::default())
     } else {
@@ -215,10 +251,12 @@ fn write_table(w: &mut dyn Write, src: &Source, model: &Model, sol: &ModelSoluti
         writeln!(w)?;
         writeln!(
             w,
-            "track {} — {} nodes, {} frequencies {}–{} Hz, footprint {:.3} m²{cost}",
+            "track {} — {} node{}, {} frequenc{} {}–{} Hz, footprint {:.3} m²{cost}",
             t.name,
             t.nodes.len(),
+            if t.nodes.len() == 1 { "" } else { "s" },
             g.len(),
+            if g.len() == 1 { "y" } else { "ies" },
             fmt_hz(g.frequency(0)),
             fmt_hz(g.frequency(g.len() - 1)),
             t.footprint_area_m2
@@ -367,7 +405,9 @@ fn write_limit_table(
     }
     let failed = l.tracks.iter().filter(|a| !a.pass).count();
     writeln!(w)?;
-    writeln!(w, "{} of {} tracks meet the limit", l.tracks.len() - failed, l.tracks.len())?;
+    let (met, n) = (l.tracks.len() - failed, l.tracks.len());
+    let verb = if met == 1 { "meets" } else { "meet" };
+    writeln!(w, "{met} of {n} tracks {verb} the limit")?;
     if let Some((a, c)) = cheapest_passing(model, l) {
         writeln!(
             w,

@@ -187,3 +187,28 @@ fn output_killed_half_way_leaves_the_old_file_or_nothing() {
         }
     }
 }
+
+/// 3 × 10^4 slices at 491 frequencies: the band table streams (a few MB), but
+/// an output that keeps every node at every frequency (JSON, CSV, a plot) would
+/// hold 1.5 × 10^7 complex values; it is refused with a clear message instead
+/// of running out of memory.
+#[test]
+fn every_node_at_every_frequency_is_bounded() {
+    let mut text = String::from(HEAD);
+    for i in 0..3 {
+        text.push_str(&format!("  layer s{i} thickness=30m rho=1900kg/m3 E=100MPa damp=5% sublayers=10000\n"));
+    }
+    text.push_str(TAIL);
+    let file = temp("slices.tvl");
+    std::fs::write(&file, text).unwrap();
+    let table = run(&["solve"], &file, Duration::from_secs(60));
+    assert!(table.status.success(), "{}", String::from_utf8_lossy(&table.stderr));
+    for args in [&["solve", "--format", "json"][..], &["solve", "--format", "csv"], &["plot", "-o", "/dev/null"]] {
+        let out = run(args, &file, Duration::from_secs(20));
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("keeps every node at every frequency") && err.contains("above the limit"), "{err}");
+    }
+    let bands = run(&["solve", "--format", "csv", "--bands"], &file, Duration::from_secs(60));
+    assert!(bands.status.success());
+}

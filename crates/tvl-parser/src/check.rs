@@ -71,6 +71,8 @@ pub fn check(source: &str, registry: &Registry, plugins: Plugins<'_>) -> Checked
 /// Check a whole file that lives in folder `dir`: `file="…"` values are read
 /// relative to it. Without a folder, a `file=` value is an error.
 pub fn check_in(source: &str, registry: &Registry, plugins: Plugins<'_>, dir: Option<&std::path::Path>) -> Checked {
+    let source = syntax::without_bom(source);
+    let source = source.as_ref();
     let (tree, mut diags) = syntax::parse(source);
     let mut registry = registry.clone();
     let mut cx = Cx {

@@ -40,6 +40,8 @@ const MAX_NESTING: usize = 64;
 
 /// Format a whole file. `Err` holds the syntax errors that prevent it.
 pub fn format(source: &str, registry: &Registry) -> Result<String, Vec<Diagnostic>> {
+    let source = syntax::without_bom(source);
+    let source = source.as_ref();
     let (tree, diags) = syntax::parse(source);
     if !diags.is_empty() {
         return Err(diags);

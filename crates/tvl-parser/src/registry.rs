@@ -259,7 +259,7 @@ impl Registry {
             doc: "a mass on the upper node on a spring to the next node: a wagon on its suspension, an axle on its rail pad".into(),
             reference: Some("eq. (2), Fig. 2(b)".into()),
             params: vec![
-                ParamSchema::q("mass", D::MASS, "the mass on the upper node").non_negative(),
+                ParamSchema::q("mass", D::MASS, "mass on the upper node").non_negative(),
                 ParamSchema::q("k", D::STIFFNESS, "spring stiffness").positive(),
                 ParamSchema::q("f0", D::FREQUENCY, "natural frequency of the mass on the spring: k = m(2πf0)²").positive(),
                 damp[0].clone(),

@@ -489,6 +489,16 @@ fn reserved_name(name: &Ident, what: &str, diags: &mut Vec<Diagnostic>) {
     }
 }
 
+/// The text with a leading byte-order mark (some Windows editors write one)
+/// read as three spaces: the same bytes, so every span still points into the
+/// original text.
+pub(crate) fn without_bom(source: &str) -> std::borrow::Cow<'_, str> {
+    match source.strip_prefix('\u{feff}') {
+        Some(rest) => std::borrow::Cow::Owned(format!("   {rest}")),
+        None => std::borrow::Cow::Borrowed(source),
+    }
+}
+
 /// The first word of a line (an identifier, or `}`), skipping white space and
 /// line continuations; `None` for a blank or comment-only line.
 fn first_word(text: &str) -> Option<&str> {
