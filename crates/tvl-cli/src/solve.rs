@@ -201,6 +201,19 @@ pub fn solve_diagnostic(src: &Source, e: &SolveError) -> Diagnostic {
         )
         .with_label("singular here")
         .with_help("an undamped resonance falls exactly on a grid frequency: add damping (`damp=…`) or move the grid"),
+        SolveError::Overflow { track, frequency_hz, .. } => Diagnostic::new(
+            Code::Singular,
+            span,
+            format!(
+                "the response of track `{track}` at {} Hz is beyond the range of floating-point numbers",
+                fmt_hz(*frequency_hz)
+            ),
+        )
+        .with_label("overflows here")
+        .with_help(
+            "a load, mass, modulus or size in this track is near 1e308 (or a thickness near 1e-308): \
+             check the values and their units",
+        ),
         SolveError::Plugin { track, plugin, kind, component, frequency_hz, message } => {
             // Name the component as the user wrote it, and drop the solver's
             // "the plugin reported:" when the host's text already says "the plugin …".

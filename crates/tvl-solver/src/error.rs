@@ -14,6 +14,9 @@ pub enum SolveError {
     /// exactly at one of its own resonances). `source` is the component whose
     /// stiffness became non-finite when one can be named, else the track.
     Singular { track: String, frequency_hz: f64, source: SourceId },
+    /// The system solved, but the response is beyond the floating-point range
+    /// (a load, mass, modulus or size near 1e308 or 1e−308 in the model).
+    Overflow { track: String, frequency_hz: f64, source: SourceId },
     /// A plugin kind failed: it returned an error, a non-finite value, or a
     /// non-symmetric matrix.
     Plugin { track: String, plugin: String, kind: String, component: SourceId, frequency_hz: f64, message: String },
@@ -36,6 +39,7 @@ impl SolveError {
     pub fn source(&self) -> Option<SourceId> {
         match self {
             SolveError::Singular { source, .. }
+            | SolveError::Overflow { source, .. }
             | SolveError::NoFootprint { source, .. }
             | SolveError::EmptyBand { source, .. }
             | SolveError::GridMismatch { source, .. } => Some(*source),
@@ -48,6 +52,7 @@ impl SolveError {
     pub fn track(&self) -> &str {
         match self {
             SolveError::Singular { track, .. }
+            | SolveError::Overflow { track, .. }
             | SolveError::Plugin { track, .. }
             | SolveError::NoFootprint { track, .. }
             | SolveError::NeedsSpread { track, .. }
@@ -63,6 +68,9 @@ impl fmt::Display for SolveError {
         match self {
             SolveError::Singular { track, frequency_hz, .. } => {
                 write!(f, "track `{track}`: the dynamic stiffness is singular at {frequency_hz} Hz")
+            }
+            SolveError::Overflow { track, frequency_hz, .. } => {
+                write!(f, "track `{track}`: the response at {frequency_hz} Hz is beyond the floating-point range")
             }
             SolveError::Plugin { track, plugin, kind, frequency_hz, message, .. } => {
                 write!(f, "track `{track}`: plugin `{plugin}`, kind `{kind}` failed at {frequency_hz} Hz: {message}")

@@ -424,7 +424,8 @@ impl Plan {
         };
         let check: f64 = work.x.iter().map(|u| u.re + u.im).sum::<f64>() + floor.force.re + floor.force.im;
         if !check.is_finite() {
-            return Err(singular());
+            // K was finite and its pivots not zero: the numbers overflowed.
+            return Err(self.overflow(hz));
         }
         Ok(FrequencyResult { displacement: &work.x, floor })
     }
@@ -461,7 +462,7 @@ impl Plan {
             }
         };
         if !(floor.force.re + floor.force.im + floor.velocity.re + floor.velocity.im).is_finite() {
-            return Err(singular());
+            return Err(self.overflow(hz));
         }
         Ok(floor)
     }
@@ -538,6 +539,11 @@ impl Plan {
             return Err(self.non_finite(omega, hz));
         }
         Ok(())
+    }
+
+    #[cold]
+    fn overflow(&self, hz: f64) -> SolveError {
+        SolveError::Overflow { track: self.track.clone(), frequency_hz: hz, source: self.source }
     }
 
     /// The singular-system error for a non-finite K: names the first element

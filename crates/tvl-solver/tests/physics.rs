@@ -221,3 +221,20 @@ fn undamped_mat_at_its_internal_resonance_names_the_mat() {
         other => panic!("expected a singular error naming the mat, got {other:?}"),
     }
 }
+
+/// A load near the largest double: the system is regular, but the response
+/// overflows; that is reported as an overflow, not as a singular system with
+/// advice to add damping.
+#[test]
+fn an_overflowing_response_is_not_called_singular() {
+    let track = TrackBuilder::new("huge")
+        .spread(0.0, 1.0, 1.0)
+        .add("wagon", mass_spring(1000.0, 1e7, 0.1))
+        .add("floor", rock(2700.0, 5000.0))
+        .load("wagon", 1e308)
+        .build();
+    match solve_track(&track) {
+        Err(SolveError::Overflow { track: name, .. }) => assert_eq!(name, "huge"),
+        other => panic!("expected an overflow, got {other:?}"),
+    }
+}
