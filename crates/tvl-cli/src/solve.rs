@@ -143,6 +143,7 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
             return 1;
         }
     };
+    warn_non_finite(&src, &solution);
     let limit = tvl_solver::levels::assess_model(model, &solution);
     let excited = tvl_solver::levels::excited_model(model, &solution);
     let result = output::emit(args.output.as_deref(), |w| match args.format {
@@ -186,6 +187,42 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
         Err(msg) => {
             eprintln!("tvl: {msg}");
             2
+        }
+    }
+}
+
+/// Says on standard error which band levels are not finite numbers: a floor
+/// response that died out below the floating-point range (−∞ dB, `null` in
+/// JSON), or an insertion loss between two such responses (NaN).
+fn warn_non_finite(src: &Source, sol: &tvl_solver::ModelSolution) {
+    let bad = |v: &[f64], layout: &tvl_solver::BandLayout| -> Vec<String> {
+        v.iter().zip(&layout.nominal_hz).filter(|(x, _)| !x.is_finite()).map(|(_, n)| fmt_hz(*n)).collect()
+    };
+    for t in &sol.tracks {
+        let bands = bad(&t.bands.floor_velocity_db, &t.bands.layout);
+        if !bands.is_empty() {
+            eprintln!(
+                "tvl: {}: warning: track `{}`: the floor velocity is zero or below the floating-point range (−∞ dB) \
+                 in the {} Hz band{}: nothing measurable reaches the floor there",
+                src.name,
+                t.name,
+                bands.join(", "),
+                if bands.len() == 1 { "" } else { "s" }
+            );
+        }
+    }
+    for c in &sol.comparisons {
+        let bands = bad(&c.bands.il_acceleration_db, &c.bands.layout);
+        if !bands.is_empty() {
+            eprintln!(
+                "tvl: {}: warning: insertion loss of `{}` against `{}` is not a number in the {} Hz band{}: \
+                 a floor response there is below the floating-point range",
+                src.name,
+                sol.tracks[c.track].name,
+                sol.tracks[c.reference].name,
+                bands.join(", "),
+                if bands.len() == 1 { "" } else { "s" }
+            );
         }
     }
 }

@@ -212,3 +212,24 @@ fn every_node_at_every_frequency_is_bounded() {
     let bands = run(&["solve", "--format", "csv", "--bands"], &file, Duration::from_secs(60));
     assert!(bands.status.success());
 }
+
+/// 2 km of damped soil: nothing measurable reaches the floor at the higher
+/// bands (−∞ dB); the solve succeeds, quickly, and says so on standard error.
+#[test]
+fn a_response_that_dies_out_is_reported() {
+    let mut text = String::from(HEAD);
+    for i in 0..2000 {
+        text.push_str(&format!("  layer l{i} thickness=1m rho=1900kg/m3 E=100MPa damp=15%\n"));
+    }
+    text.push_str(TAIL);
+    let file = temp("deep.tvl");
+    std::fs::write(&file, text).unwrap();
+    let out = run(&["solve"], &file, Duration::from_secs(30));
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("warning: track `big`: the floor velocity is zero or below the floating-point range"),
+        "{err}"
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("-inf"));
+}
