@@ -81,13 +81,19 @@ fn ratio(text: &str) -> Result<f64, String> {
     Ok(v * scale)
 }
 
+/// Most values of a `--cov` range.
+const MAX_STEPS: usize = 200;
+
+/// Most paths solved in one run (subsystems × cov values): about a minute.
+const MAX_PATHS: usize = 2_000_000;
+
 /// The cov values of `--cov` and `--steps`.
 fn cov_values(cov: &str, steps: usize) -> Result<Vec<f64>, String> {
     let values = match cov.split_once("..") {
         Some((a, b)) => {
             let (a, b) = (ratio(a)?, ratio(b)?);
-            if steps < 2 {
-                return Err("--steps must be at least 2 for a --cov range".into());
+            if !(2..=MAX_STEPS).contains(&steps) {
+                return Err(format!("--steps must be in 2 … {MAX_STEPS} for a --cov range, found {steps}"));
             }
             (0..steps).map(|i| a + (b - a) * i as f64 / (steps - 1) as f64).collect()
         }
@@ -117,10 +123,19 @@ fn run_inner(args: &DampingArgs) -> Result<String, String> {
         return Err(format!("--subsystems must be in 1 … 1000000, found {}", args.subsystems));
     }
     let damp = ratio(&args.damp)?;
-    if !(0.0..1.0).contains(&damp) {
-        return Err(format!("--damp must be in [0, 1), found {damp}"));
+    if !(damp > 0.0 && damp < 1.0) {
+        // Undamped paths have an infinite resonance peak: no half-power width.
+        return Err(format!("--damp must be in (0, 1) (the paths need some material damping), found {damp}"));
     }
     let covs = cov_values(&args.cov, args.steps)?;
+    let paths = args.subsystems.saturating_mul(covs.len());
+    if paths > MAX_PATHS {
+        return Err(format!(
+            "{} subsystems × {} cov values = {paths} paths, more than {MAX_PATHS} in one run: use fewer of either",
+            args.subsystems,
+            covs.len()
+        ));
+    }
     let mut points = Vec::with_capacity(covs.len());
     for &cov in &covs {
         points.push(point(args.subsystems, cov, args.seed, damp).map_err(|e| format!("cov {cov}: {e}"))?);

@@ -69,3 +69,22 @@ fn usage_errors_exit_2() {
         assert!(err.starts_with("tvl damping: "), "{err}");
     }
 }
+
+/// Out-of-range requests are refused at once with the limit named, instead
+/// of running for minutes (or failing late on an undamped fit).
+#[test]
+fn requests_beyond_the_limits_are_refused() {
+    for (args, says) in [
+        (&["--cov", "0.3", "--damp", "0"][..], "--damp must be in (0, 1)"),
+        (&["--cov", "0.1..0.3", "--steps", "1000000"], "--steps must be in 2 … 200"),
+        (&["--cov", "0.1..0.3", "--steps", "10", "-n", "1000000"], "more than 2000000 in one run"),
+    ] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_tvl")).arg("damping").args(args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains(says),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
