@@ -339,3 +339,64 @@ fn plugins_are_not_loaded_without_consent() {
     assert!(w["message"].as_str().unwrap().contains("loadPlugins"), "{w:#}");
     assert_eq!(s.stop(), 0);
 }
+
+/// Raw bytes into `tvl lsp`; its exit status, standard output and error.
+fn raw_session(input: &[u8]) -> (Option<i32>, String, String) {
+    use std::io::Write as _;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_tvl"))
+        .arg("lsp")
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(input).unwrap();
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn frame(body: &str) -> Vec<u8> {
+    format!("Content-Length: {}\r\n\r\n{body}", body.len()).into_bytes()
+}
+
+/// A length no one could send, or a header that is no header, stops the
+/// reader with a message (the stream cannot be resynchronised): exit 1, not an
+/// allocation failure.
+#[test]
+fn broken_framing_ends_the_session_cleanly() {
+    for input in
+        [&b"Content-Length: 99999999999999\r\n\r\n{}"[..], b"Content-Length: 4000000000\r\n\r\n", b"hello\r\n\r\n"]
+    {
+        let (code, _, err) = raw_session(input);
+        assert_eq!(code, Some(1), "{err}");
+        assert!(err.contains("the input cannot be read further"), "{err}");
+        assert!(!err.contains("panicked") && !err.contains("memory allocation"), "{err}");
+    }
+}
+
+/// Bodies that are not JSON-RPC messages are skipped (answered with an error
+/// when they carry an id) and the session goes on to an orderly shutdown.
+#[test]
+fn a_malformed_message_does_not_end_the_session() {
+    let mut input = Vec::new();
+    for body in [
+        r#"{"jsonrpc":"2.0","id":1,"method":"initialize","params":{"capabilities":{}}}"#,
+        r#"{"jsonrpc":"2.0","method":"initialized","params":{}}"#,
+        "{not json",
+        "[1,2,3]",
+        r#"{"jsonrpc":"2.0","id":7,"method":5}"#,
+        r#"{"jsonrpc":"2.0","id":2,"method":"shutdown"}"#,
+        r#"{"jsonrpc":"2.0","method":"exit"}"#,
+    ] {
+        input.extend(frame(body));
+    }
+    let (code, out, err) = raw_session(&input);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(out.contains(r#""id":7,"error":{"code":-32600"#), "{out}");
+    assert!(out.contains(r#""id":2,"result":null"#), "{out}");
+    assert_eq!(err.matches("skipped a message that is not JSON-RPC").count(), 3, "{err}");
+}

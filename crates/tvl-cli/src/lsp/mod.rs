@@ -14,6 +14,7 @@
 mod analysis;
 mod handlers;
 mod line_index;
+mod transport;
 mod world;
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -45,7 +46,7 @@ pub struct LspArgs {
 /// `--plugin` libraries: loaded only once the client enables `loadPlugins`,
 /// never with `no_plugins`.
 pub fn run(_args: &LspArgs, plugins: &[PathBuf], no_plugins: bool) -> u8 {
-    let (connection, io_threads) = Connection::stdio();
+    let (connection, writer) = transport::stdio();
     let code = match serve(&connection, plugins, no_plugins) {
         Ok(code) => code,
         Err(e) => {
@@ -54,8 +55,10 @@ pub fn run(_args: &LspArgs, plugins: &[PathBuf], no_plugins: bool) -> u8 {
         }
     };
     drop(connection);
-    if let Err(e) = io_threads.join() {
-        eprintln!("tvl lsp: {e}");
+    match writer.join() {
+        Ok(Ok(())) => {}
+        Ok(Err(e)) => eprintln!("tvl lsp: cannot write to standard output: {e}"),
+        Err(_) => eprintln!("tvl lsp: the writer thread failed"),
     }
     code
 }
@@ -101,6 +104,14 @@ fn serve(connection: &Connection, plugins: &[PathBuf], no_plugins: bool) -> Resu
                 connection.sender.send(resp.into()).map_err(|e| e.to_string())?;
             }
             Message::Notification(n) if n.method == "exit" => return Ok(1),
+            Message::Notification(n) if n.method == transport::INVALID => {
+                // A body that was not a message; answer its id if it had one.
+                if let Some(id) = n.params.get("id").and_then(|id| serde_json::from_value(id.clone()).ok()) {
+                    let message = n.params.get("message").and_then(|m| m.as_str()).unwrap_or("invalid message");
+                    let resp = Response::new_err(id, ErrorCode::InvalidRequest as i32, message.to_string());
+                    connection.sender.send(resp.into()).map_err(|e| e.to_string())?;
+                }
+            }
             Message::Notification(n) => {
                 for publish in notification(&mut world, n) {
                     let n = Notification::new(PublishDiagnostics::METHOD.to_string(), publish);
