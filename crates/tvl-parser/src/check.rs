@@ -992,14 +992,19 @@ fn lower_grid(range: &RangeAst, options: &[Opt], registry: &Registry, cx: &mut C
         ok = false;
     }
     if hi <= lo {
+        let help = if hi == lo {
+            "a range needs two different frequencies, e.g. `10Hz..500Hz`".to_string()
+        } else {
+            format!(
+                "write the range low to high, e.g. `{}..{}`",
+                range.to.span_text_hint(),
+                range.from.span_text_hint()
+            )
+        };
         cx.push(
             Diagnostic::new(Code::Range, range.to.span, "the upper frequency must be above the lower")
                 .with_label("not above the lower bound")
-                .with_help(format!(
-                    "write the range low to high, e.g. `{}..{}`",
-                    range.to.span_text_hint(),
-                    range.from.span_text_hint()
-                )),
+                .with_help(help),
         );
         ok = false;
     }

@@ -786,6 +786,19 @@ fn syntax_error(line: LogicalLine, text: &str, e: &pest::error::Error<Rule>, rul
     };
     let next_word = |from: &str| from.split_whitespace().next().unwrap_or("").to_string();
 
+    // `key=` followed at once by something that is not a value (`mass=-inf`).
+    let glued = rest.split(|c: char| c.is_whitespace()).next().unwrap_or("");
+    if !spaced && prev.ends_with('=') && value_expected && !glued.is_empty() && !glued.contains('=') {
+        let key = prev.trim_end_matches('=');
+        let key = key.rsplit(['=', ' ']).next().unwrap_or(key);
+        let span = at(pos, glued.len());
+        return Diagnostic::new(Code::Syntax, span, format!("`{glued}` is not a value for `{key}=`"))
+            .with_label("not a value")
+            .with_help(
+                "a value is a finite number with its unit (`300kg`, `1.5e6N/m`), a word (`rigid`) \
+                 or a quoted string (`\"values.csv\"`)",
+            );
+    }
     // `key=` with nothing (or a space) after it.
     if !spaced && prev.ends_with('=') && value_expected {
         let key = prev.trim_end_matches('=');
