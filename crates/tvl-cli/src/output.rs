@@ -52,6 +52,7 @@ pub fn write_atomic(path: &Path, fill: impl FnOnce(&mut dyn Write) -> io::Result
     }
     // A short name, so that an output name at the length limit still works.
     let tmp = dir.join(format!(".tvl-tmp-{}", std::process::id()));
+    cleanup::arm(&tmp);
     let result = (|| -> io::Result<()> {
         let file = File::create(&tmp)?;
         if let Some(m) = &existing {
@@ -63,10 +64,61 @@ pub fn write_atomic(path: &Path, fill: impl FnOnce(&mut dyn Write) -> io::Result
         file.sync_all()?;
         fs::rename(&tmp, &path)
     })();
+    cleanup::disarm();
     result.map_err(|e| {
         let _ = fs::remove_file(&tmp);
         format!("cannot write `{shown}`: {e}")
     })
+}
+
+/// Removing the temporary file when the run is interrupted (Ctrl-C, `kill`):
+/// a handler for SIGINT, SIGTERM and SIGHUP unlinks the file being written,
+/// then lets the signal end the process as it would have. (SIGKILL cannot be
+/// caught; the temporary file then stays, beside the untouched old output.)
+mod cleanup {
+    use std::ffi::CString;
+    use std::os::unix::ffi::OsStrExt;
+    use std::path::Path;
+    use std::sync::atomic::{AtomicPtr, Ordering};
+    use std::sync::Once;
+
+    /// The temporary file being written, as a C string, or null.
+    static TEMP: AtomicPtr<libc::c_char> = AtomicPtr::new(std::ptr::null_mut());
+    static INSTALL: Once = Once::new();
+    const SIGNALS: [libc::c_int; 3] = [libc::SIGINT, libc::SIGTERM, libc::SIGHUP];
+
+    extern "C" fn on_signal(sig: libc::c_int) {
+        let p = TEMP.swap(std::ptr::null_mut(), Ordering::SeqCst);
+        // SAFETY: only async-signal-safe calls; `p` is null or a C string that
+        // is never freed (see `arm`).
+        unsafe {
+            if !p.is_null() {
+                libc::unlink(p);
+            }
+            libc::signal(sig, libc::SIG_DFL);
+            libc::raise(sig);
+        }
+    }
+
+    /// From now until [`disarm`], an interrupting signal removes `tmp`.
+    pub fn arm(tmp: &Path) {
+        INSTALL.call_once(|| {
+            for sig in SIGNALS {
+                // SAFETY: installs a handler that is async-signal-safe.
+                unsafe {
+                    libc::signal(sig, on_signal as *const () as libc::sighandler_t);
+                }
+            }
+        });
+        let Ok(c) = CString::new(tmp.as_os_str().as_bytes()) else { return };
+        // Leaked on purpose: a handler running on another thread may still
+        // read the previous path, so no path is ever freed (one per output).
+        TEMP.store(c.into_raw(), Ordering::SeqCst);
+    }
+
+    pub fn disarm() {
+        TEMP.store(std::ptr::null_mut(), Ordering::SeqCst);
+    }
 }
 
 /// Whether two paths name the same existing file (after links).

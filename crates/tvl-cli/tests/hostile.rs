@@ -233,3 +233,49 @@ fn a_response_that_dies_out_is_reported() {
     );
     assert!(String::from_utf8_lossy(&out.stdout).contains("-inf"));
 }
+
+/// Interrupted (SIGTERM, SIGINT) while writing a large output: the old file
+/// stays, and the temporary file beside it is removed.
+#[test]
+fn an_interrupted_output_leaves_no_temporary_file() {
+    let dir = std::env::temp_dir().join(format!("tvl-interrupt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("big.tvl");
+    std::fs::write(
+        &f,
+        format!("frequency 10Hz..500Hz points=400000\n{HEAD}  layer b thickness=0.6m rho=1800kg/m3 E=150MPa sublayers=8\n{TAIL}"),
+    )
+    .unwrap();
+    let target = dir.join("out.json");
+    let old = b"{\"old\": true}\n";
+    let mut interrupted = 0;
+    for (signal, delay_ms) in [("-TERM", 300u64), ("-INT", 300), ("-TERM", 600), ("-INT", 900)] {
+        std::fs::write(&target, old).unwrap();
+        let mut child = tvl()
+            .args(["solve", "--format", "json", "--output"])
+            .arg(&target)
+            .arg(&f)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(delay_ms));
+        let _ = Command::new("kill").arg(signal).arg(child.id().to_string()).status();
+        let status = child.wait().unwrap();
+        let now = std::fs::read(&target).unwrap();
+        if status.success() {
+            serde_json::from_slice::<serde_json::Value>(&now).expect("a complete JSON file");
+        } else {
+            interrupted += 1;
+            assert_eq!(now, old, "{signal} after {delay_ms} ms changed the old file");
+        }
+        let left: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| n.contains("tvl-tmp"))
+            .collect();
+        assert!(left.is_empty(), "{signal} after {delay_ms} ms left {left:?}");
+    }
+    assert!(interrupted > 0, "no run was interrupted: make the file larger");
+}
