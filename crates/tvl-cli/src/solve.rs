@@ -76,6 +76,14 @@ pub fn spectra_fit(model: &tvl_parser::ir::Model, what: &str) -> Result<(), Stri
 }
 
 pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
+    if args.bands && args.format != Format::Csv {
+        eprintln!("tvl: warning: --bands applies to --format csv only; ignored");
+    }
+    if args.quantity != Quantity::Disp && (args.format != Format::Csv || args.bands) {
+        eprintln!(
+            "tvl: warning: --quantity applies to the per-frequency CSV (--format csv without --bands) only; ignored"
+        );
+    }
     let outputs: Vec<(&str, &std::path::Path)> = args.output.iter().map(|p| ("--output", p.as_path())).collect();
     if let Err(msg) = output::check_outputs(&outputs, &[&args.file]) {
         eprintln!("tvl: {msg}");

@@ -181,3 +181,17 @@ fn a_singular_system_is_a_diagnostic_naming_the_frequency() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Flags that do nothing with the chosen format say so instead of being
+/// silently ignored.
+#[test]
+fn flags_that_do_not_apply_are_named() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/table1.tvl");
+    let out = tvl().args(["solve", "--bands", "--quantity", "vel"]).arg(&path).output().unwrap();
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--bands applies to --format csv only"), "{err}");
+    assert!(err.contains("--quantity applies to the per-frequency CSV"), "{err}");
+    let out = tvl().args(["solve", "--format", "csv", "--quantity", "vel"]).arg(&path).output().unwrap();
+    assert!(out.status.success() && out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+}

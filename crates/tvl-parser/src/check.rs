@@ -268,6 +268,7 @@ fn lower(tree: &SyntaxTree, registry: &Registry, cx: &mut Cx) -> Option<ir::Mode
     }
 
     let mut comparisons = Vec::new();
+    let mut pairs: HashMap<(usize, usize), Span> = HashMap::new();
     for s in compares {
         let StmtKind::Compare { tracks: compared, reference } = &s.kind else {
             continue;
@@ -295,6 +296,28 @@ fn lower(tree: &SyntaxTree, registry: &Registry, cx: &mut Cx) -> Option<ir::Mode
         for t in compared {
             let ti = resolve(t, cx);
             if let (Some(ti), Some(r)) = (ti, r) {
+                if ti == r {
+                    cx.push(
+                        Diagnostic::new(Code::Structure, t.span, format!("`{}` is compared with itself", t.text))
+                            .with_label("also the reference")
+                            .with_help("an insertion loss needs two tracks: `compare WITH_MAT against REFERENCE`"),
+                    );
+                    continue;
+                }
+                if let Some(first) = pairs.get(&(ti, r)) {
+                    cx.push(
+                        Diagnostic::new(
+                            Code::DuplicateName,
+                            t.span,
+                            format!("`{}` is already compared against `{}`", t.text, reference.text),
+                        )
+                        .with_label("second comparison")
+                        .with_related(*first, "first here")
+                        .with_help("each comparison once: remove this one"),
+                    );
+                    continue;
+                }
+                pairs.insert((ti, r), t.span);
                 if ok && !tracks[ti].grid.same_points(&tracks[r].grid) {
                     cx.push(
                         Diagnostic::new(
