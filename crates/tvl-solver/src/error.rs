@@ -33,7 +33,36 @@ pub enum SolveError {
     InvalidModel { track: String, message: String },
 }
 
+/// A value in SI for a message: plain below 1e6, else in exponent form.
+pub(crate) fn si(v: f64) -> String {
+    if v != 0.0 && !(1e-3..1e6).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 impl SolveError {
+    /// The error of one sweep point: its track is named with the point's
+    /// values, and an error that points at the whole track (`track_source`)
+    /// points at the sweep statement instead.
+    pub fn at_sweep_point(self, values: &str, track_source: SourceId, sweep_source: SourceId) -> SolveError {
+        let label = |track: String| format!("{track}` at the sweep point `{values}");
+        let place = |s: SourceId| if s == track_source { sweep_source } else { s };
+        match self {
+            SolveError::Singular { track, frequency_hz, source } => {
+                SolveError::Singular { track: label(track), frequency_hz, source: place(source) }
+            }
+            SolveError::Overflow { track, frequency_hz, source } => {
+                SolveError::Overflow { track: label(track), frequency_hz, source: place(source) }
+            }
+            SolveError::Plugin { track, plugin, kind, component, frequency_hz, message } => {
+                SolveError::Plugin { track: label(track), plugin, kind, component, frequency_hz, message }
+            }
+            other => other,
+        }
+    }
+
     /// The statement to point at, if any. (This shadows
     /// `std::error::Error::source`, which is `None`: no solve error wraps another.)
     pub fn source(&self) -> Option<SourceId> {

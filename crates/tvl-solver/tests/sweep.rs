@@ -81,3 +81,13 @@ fn threads_do_not_change_the_result() {
     let two = solve_sweep(&m, &m.sweeps[0], SolveOptions::threads(2), &|_| {}).unwrap();
     assert_eq!(one, two);
 }
+
+/// A point that cannot be solved is named by its values in the error.
+#[test]
+fn a_failing_point_is_named() {
+    let m = model(&with_mat("20MN/m3", "85mm", "sweep ballast.E 1MPa..1e308Pa steps=5 log"));
+    let err = solve_sweep(&m, &m.sweeps[0], SolveOptions::threads(1), &|_| {}).unwrap_err();
+    assert!(err.to_string().contains("track `t` at the sweep point `ballast.E = "), "{err}");
+    // It points at the layer or the sweep statement, never at the whole track.
+    assert_ne!(err.source(), Some(m.tracks[m.sweeps[0].track].source), "{err:?}");
+}
