@@ -24,6 +24,10 @@ use crate::output;
 /// sampling (docs/language.md).
 pub const MAX_DESIGNS: usize = 10_000;
 
+/// Most element-frequency evaluations one `tvl optimize` run may ask for
+/// (about two minutes on two cores at the measured 100–130 M/s per core).
+const MAX_WORK: usize = 20_000_000_000;
+
 #[derive(Args, Debug)]
 pub struct OptimizeArgs {
     /// The .tvl file with `choose`, `cost` and `limit` statements.
@@ -85,6 +89,32 @@ pub fn run(args: &OptimizeArgs, env: &crate::Env) -> u8 {
         let counts: Vec<usize> = model.choices.iter().filter(|c| c.track == ti).map(|c| c.values.len()).collect();
         let n = counts.iter().try_fold(1usize, |a, &c| a.checked_mul(c)).unwrap_or(usize::MAX);
         total = total.saturating_add(n);
+        let shown = if n == usize::MAX { "more than 1.8e19".to_string() } else { n.to_string() };
+        // The work, estimated on the track as written: designs × element-frequencies.
+        let t = &model.tracks[ti];
+        let work = n.saturating_mul(t.nodes.len().saturating_sub(1)).saturating_mul(t.grid.len());
+        if total <= MAX_DESIGNS && work > MAX_WORK {
+            let at =
+                model.choices.iter().find(|c| c.track == ti).map(|c| src.checked.span_of(c.source)).unwrap_or_default();
+            let d = Diagnostic::new(
+                Code::Range,
+                at,
+                format!(
+                    "track `{}`: {n} designs × {} element-frequencies each is {work:.1e} evaluations, more than \
+                     {MAX_WORK:.0e} (minutes of work)",
+                    t.name,
+                    t.nodes.len().saturating_sub(1) * t.grid.len(),
+                    work = work as f64,
+                    MAX_WORK = MAX_WORK as f64
+                ),
+            )
+            .with_label("too much work")
+            .with_help(
+                "use fewer alternatives, sublayers or frequencies (a coarser grid finds the design; check it finely)",
+            );
+            files::report(&src, std::slice::from_ref(&d));
+            return 1;
+        }
         if total > MAX_DESIGNS {
             let at =
                 model.choices.iter().find(|c| c.track == ti).map(|c| src.checked.span_of(c.source)).unwrap_or_default();
@@ -92,7 +122,7 @@ pub fn run(args: &OptimizeArgs, env: &crate::Env) -> u8 {
                 Code::Range,
                 at,
                 format!(
-                    "the choices form more than {MAX_DESIGNS} designs (track `{}` alone: {n})",
+                    "the choices form more than {MAX_DESIGNS} designs (track `{}` alone: {shown})",
                     model.tracks[ti].name
                 ),
             )

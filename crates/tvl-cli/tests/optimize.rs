@@ -134,3 +134,24 @@ fn table_plot_and_refusal() {
     let out = tvl().arg("optimize").arg(&path).output().unwrap();
     assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+/// Fewer than 10 000 designs can still be hours of work (here 9600 designs of
+/// a 10^4-slice fill): refused at once, with the estimate, instead of running.
+#[test]
+fn too_much_work_is_refused_before_it_starts() {
+    let thick: Vec<String> = (0..60).map(|i| format!("{:.2}m", 0.8 + 0.01 * i as f64)).collect();
+    let beds: Vec<String> = (0..80).map(|i| format!("{}MN/m3", 10 + i)).collect();
+    let text = base()
+        .replace("rho=1900kg/m3 E=100MPa damp=15%", "rho=1900kg/m3 E=100MPa damp=15% sublayers=10000")
+        .replace("choose fill.thickness 0.8m 1.2m 1.6m", &format!("choose fill.thickness {}", thick.join(" ")))
+        .replace("choose mat.s 10MN/m3 24MN/m3 40MN/m3", &format!("choose mat.s {}", beds.join(" ")));
+    assert!(text.contains("sublayers=10000") && text.contains("89MN/m3"), "the example changed");
+    let path = tmp("work.tvl");
+    std::fs::write(&path, text).unwrap();
+    let start = std::time::Instant::now();
+    let out = tvl().arg("optimize").arg(&path).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("9600 designs") && err.contains("more than 2e10 (minutes of work)"), "{err}");
+    assert!(start.elapsed() < std::time::Duration::from_secs(10), "refused only after {:?}", start.elapsed());
+}
