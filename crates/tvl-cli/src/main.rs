@@ -171,12 +171,25 @@ impl Env {
     }
 }
 
+/// Sweeps and `tvl optimize` run on rayon's global pool, which takes its size
+/// from `RAYON_NUM_THREADS`. More threads than 4 × the cores only cost (100 000
+/// took minutes to start): above that the pool is capped, with a warning.
+fn limit_threads() {
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
+    let asked = std::env::var("RAYON_NUM_THREADS").ok().and_then(|v| v.trim().parse::<usize>().ok());
+    if let Some(n) = asked.filter(|&n| n > 4 * cores) {
+        eprintln!("tvl: warning: RAYON_NUM_THREADS={n} on {cores} cores: using {}", 4 * cores);
+        let _ = rayon::ThreadPoolBuilder::new().num_threads(4 * cores).build_global();
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     // The language server loads no plugin before its client allows it.
     if let Command::Lsp(args) = &cli.command {
         return ExitCode::from(lsp::run(args, &cli.plugins, cli.no_plugins));
     }
+    limit_threads();
     let env = match Env::new(&cli) {
         Ok(env) => env,
         Err(msg) => {

@@ -279,3 +279,15 @@ fn an_interrupted_output_leaves_no_temporary_file() {
     }
     assert!(interrupted > 0, "no run was interrupted: make the file larger");
 }
+
+/// An absurd RAYON_NUM_THREADS is capped (with a warning) rather than spawning
+/// 10^5 threads before any work.
+#[test]
+fn a_huge_thread_count_is_capped() {
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/optimize.tvl");
+    let start = std::time::Instant::now();
+    let out = tvl().arg("optimize").arg(&file).env("RAYON_NUM_THREADS", "100000").output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("RAYON_NUM_THREADS=100000"));
+    assert!(start.elapsed() < Duration::from_secs(10), "{:?}", start.elapsed());
+}
