@@ -131,6 +131,12 @@ impl Env {
         let mut registry = Registry::builtin();
         if !cli.no_plugins {
             for p in &cli.plugins {
+                if !p.exists() {
+                    return Err(format!("cannot load plugin `{}`: no such file", p.display()));
+                }
+                if p.is_dir() {
+                    return Err(format!("cannot load plugin `{}`: it is a folder, not a shared library", p.display()));
+                }
                 plugins::load_into(p, &mut registry, cli.verbose)
                     .map_err(|e| format!("cannot load plugin `{}`: {e}", p.display()))?;
             }

@@ -162,6 +162,9 @@ impl FileHost {
             }
         }
         candidates.iter().find(|c| c.is_file()).cloned().ok_or_else(|| {
+            if let Some(dir) = candidates.iter().find(|c| c.is_dir()) {
+                return format!("`{}` is a folder, not a shared library", dir.display());
+            }
             let tried: Vec<String> = candidates.iter().map(|c| c.display().to_string()).collect();
             format!("no such file (looked at {})", tried.join(", "))
         })

@@ -802,3 +802,33 @@ fn a_library_named_twice_is_loaded_once() {
     assert_eq!(status, 1);
     assert_plugin_diagnostic(&diags, &["kind `pspring`", "already loaded"]);
 }
+
+/// `--plugin` naming nothing, or a folder, says which (exit 2, before any file
+/// is read); a `plugin` statement naming a folder says it is one.
+#[test]
+fn a_missing_plugin_or_a_folder_is_named_as_such() {
+    let example = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/table1.tvl");
+    let dir = std::env::temp_dir().join(format!("tvl-plugin-folder-{}", std::process::id()));
+    let folder = dir.join("kinds.so");
+    std::fs::create_dir_all(&folder).unwrap();
+    for (plugin, says) in [(dir.join("missing.so"), "no such file"), (folder.clone(), "it is a folder")] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_tvl"))
+            .arg("--plugin")
+            .arg(&plugin)
+            .arg("check")
+            .arg(&example)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&out.stderr).contains(says), "{}", String::from_utf8_lossy(&out.stderr));
+    }
+    let file = dir.join("t.tvl");
+    std::fs::write(&file, format!("plugin \"kinds.so\"\n{}", std::fs::read_to_string(&example).unwrap())).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_tvl")).arg("check").arg(&file).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("kinds.so` is a folder"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
