@@ -89,48 +89,38 @@ pub fn run(args: &OptimizeArgs, env: &crate::Env) -> u8 {
         let counts: Vec<usize> = model.choices.iter().filter(|c| c.track == ti).map(|c| c.values.len()).collect();
         let n = counts.iter().try_fold(1usize, |a, &c| a.checked_mul(c)).unwrap_or(usize::MAX);
         total = total.saturating_add(n);
-        let shown = if n == usize::MAX { "more than 1.8e19".to_string() } else { n.to_string() };
         // The work, estimated on the track as written: designs × element-frequencies.
         let t = &model.tracks[ti];
-        let work = n.saturating_mul(t.nodes.len().saturating_sub(1)).saturating_mul(t.grid.len());
-        if total <= MAX_DESIGNS && work > MAX_WORK {
+        let per_design = t.nodes.len().saturating_sub(1).saturating_mul(t.grid.len());
+        let work = n.saturating_mul(per_design);
+        let refusal = if total > MAX_DESIGNS {
+            let shown = if n == usize::MAX { "more than 1.8e19".to_string() } else { n.to_string() };
+            Some((
+                format!("the choices form more than {MAX_DESIGNS} designs (track `{}` alone: {shown})", t.name),
+                "too many combinations",
+                format!(
+                    "tvl optimize searches exhaustively, at most {MAX_DESIGNS} designs, and does not sample: \
+                     drop alternatives, or split the file"
+                ),
+            ))
+        } else if work > MAX_WORK {
+            Some((
+                format!(
+                    "track `{}`: {n} designs × {per_design} element-frequencies each is {:.1e} evaluations, more \
+                     than {:.0e} (minutes of work)",
+                    t.name, work as f64, MAX_WORK as f64
+                ),
+                "too much work",
+                "use fewer alternatives, sublayers or frequencies (a coarser grid finds the design; check it finely)"
+                    .to_string(),
+            ))
+        } else {
+            None
+        };
+        if let Some((message, label, help)) = refusal {
             let at =
                 model.choices.iter().find(|c| c.track == ti).map(|c| src.checked.span_of(c.source)).unwrap_or_default();
-            let d = Diagnostic::new(
-                Code::Range,
-                at,
-                format!(
-                    "track `{}`: {n} designs × {} element-frequencies each is {work:.1e} evaluations, more than \
-                     {MAX_WORK:.0e} (minutes of work)",
-                    t.name,
-                    t.nodes.len().saturating_sub(1) * t.grid.len(),
-                    work = work as f64,
-                    MAX_WORK = MAX_WORK as f64
-                ),
-            )
-            .with_label("too much work")
-            .with_help(
-                "use fewer alternatives, sublayers or frequencies (a coarser grid finds the design; check it finely)",
-            );
-            files::report(&src, std::slice::from_ref(&d));
-            return 1;
-        }
-        if total > MAX_DESIGNS {
-            let at =
-                model.choices.iter().find(|c| c.track == ti).map(|c| src.checked.span_of(c.source)).unwrap_or_default();
-            let d = Diagnostic::new(
-                Code::Range,
-                at,
-                format!(
-                    "the choices form more than {MAX_DESIGNS} designs (track `{}` alone: {shown})",
-                    model.tracks[ti].name
-                ),
-            )
-            .with_label("too many combinations")
-            .with_help(format!(
-                "tvl optimize searches exhaustively, at most {MAX_DESIGNS} designs, and does not sample: \
-                 drop alternatives, or split the file"
-            ));
+            let d = Diagnostic::new(Code::Range, at, message).with_label(label).with_help(help);
             files::report(&src, std::slice::from_ref(&d));
             return 1;
         }
