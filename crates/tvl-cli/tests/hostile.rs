@@ -156,26 +156,33 @@ fn garbage_through_every_command() {
     }
 }
 
+/// A model whose JSON output (every node at 4·10^5 frequencies) takes long
+/// enough to write that a run can be stopped half-way.
+fn big_json() -> String {
+    format!("frequency 10Hz..500Hz points=400000\n{HEAD}  layer b thickness=0.6m rho=1800kg/m3 E=150MPa sublayers=8\n{TAIL}")
+}
+
+/// `tvl solve --format json --output target file`, started in the background.
+fn json_to(target: &Path, file: &Path) -> std::process::Child {
+    tvl()
+        .args(["solve", "--format", "json", "--output"])
+        .arg(target)
+        .arg(file)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap()
+}
+
 #[test]
 fn output_killed_half_way_leaves_the_old_file_or_nothing() {
     let f = temp("kill.tvl");
-    std::fs::write(
-        &f,
-        format!("frequency 10Hz..500Hz points=400000\n{HEAD}  layer b thickness=0.6m rho=1800kg/m3 E=150MPa sublayers=8\n{TAIL}"),
-    )
-    .unwrap();
+    std::fs::write(&f, big_json()).unwrap();
     let target = temp("kill-out.json");
     let old = b"{\"old\": true}\n";
     for delay_ms in [5u64, 50, 150, 300, 600] {
         std::fs::File::create(&target).unwrap().write_all(old).unwrap();
-        let mut child = tvl()
-            .args(["solve", "--format", "json", "--output"])
-            .arg(&target)
-            .arg(&f)
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap();
+        let mut child = json_to(&target, &f);
         std::thread::sleep(Duration::from_millis(delay_ms));
         let _ = child.kill();
         let status = child.wait().unwrap();
@@ -241,24 +248,13 @@ fn an_interrupted_output_leaves_no_temporary_file() {
     let dir = std::env::temp_dir().join(format!("tvl-interrupt-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let f = dir.join("big.tvl");
-    std::fs::write(
-        &f,
-        format!("frequency 10Hz..500Hz points=400000\n{HEAD}  layer b thickness=0.6m rho=1800kg/m3 E=150MPa sublayers=8\n{TAIL}"),
-    )
-    .unwrap();
+    std::fs::write(&f, big_json()).unwrap();
     let target = dir.join("out.json");
     let old = b"{\"old\": true}\n";
     let mut interrupted = 0;
     for (signal, delay_ms) in [("-TERM", 300u64), ("-INT", 300), ("-TERM", 600), ("-INT", 900)] {
         std::fs::write(&target, old).unwrap();
-        let mut child = tvl()
-            .args(["solve", "--format", "json", "--output"])
-            .arg(&target)
-            .arg(&f)
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap();
+        let mut child = json_to(&target, &f);
         std::thread::sleep(Duration::from_millis(delay_ms));
         let _ = Command::new("kill").arg(signal).arg(child.id().to_string()).status();
         let status = child.wait().unwrap();
