@@ -292,7 +292,7 @@ fn block_sweeps_match_the_scalar_path_on_random_chains() {
     );
     assert!(points > 10_000, "{points}");
     assert!(f50 < 1e-14 && g50 < 1e-14, "{f50:e} {g50:e}");
-    assert!(f99 < 1e-11, "{f99:e}");
+    assert!(f99 < 1e-12, "{f99:e}");
     assert!(fmax < 1e-9 && gmax < 1e-9, "{fmax:e} {gmax:e}");
 }
 
