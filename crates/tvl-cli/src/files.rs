@@ -33,22 +33,7 @@ const MAX_INPUT: u64 = 256 << 20;
 /// Reads a .tvl file: a regular file (or a fifo such as `<(…)`, read to its
 /// end) of at most [`MAX_INPUT`] bytes; a device such as `/dev/zero` is refused.
 pub fn read_input(path: &Path) -> std::io::Result<Vec<u8>> {
-    use std::io::{Error, ErrorKind, Read};
-    use std::os::unix::fs::FileTypeExt;
-    let meta = std::fs::metadata(path)?;
-    let kind = meta.file_type();
-    if meta.is_dir() {
-        return Err(Error::from_raw_os_error(21));
-    }
-    if kind.is_char_device() || kind.is_block_device() || kind.is_socket() {
-        return Err(Error::new(ErrorKind::InvalidInput, "it is a device, not a file"));
-    }
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)?.take(MAX_INPUT + 1).read_to_end(&mut bytes)?;
-    if bytes.len() as u64 > MAX_INPUT {
-        return Err(Error::new(ErrorKind::FileTooLarge, format!("it is larger than {} MB", MAX_INPUT >> 20)));
-    }
-    Ok(bytes)
+    tvl_parser::read_limited(path, MAX_INPUT, true)
 }
 
 fn io_reason(e: &std::io::Error) -> String {
@@ -56,7 +41,6 @@ fn io_reason(e: &std::io::Error) -> String {
         std::io::ErrorKind::InvalidInput | std::io::ErrorKind::FileTooLarge => e.to_string(),
         std::io::ErrorKind::NotFound => "no such file".into(),
         std::io::ErrorKind::PermissionDenied => "permission denied".into(),
-        _ if e.raw_os_error() == Some(21) => "it is a directory".into(),
         _ => e.to_string(),
     }
 }

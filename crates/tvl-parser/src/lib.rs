@@ -62,3 +62,24 @@ pub fn check_bytes_in(
         }
     }
 }
+
+/// Reads at most `max` bytes of `path`, refusing rather than reading forever:
+/// a folder, a device or socket, a fifo unless `fifo_ok` (`<(…)` on a command
+/// line), and a file longer than `max` are errors whose text says which.
+pub fn read_limited(path: &std::path::Path, max: u64, fifo_ok: bool) -> std::io::Result<Vec<u8>> {
+    use std::io::{Error, ErrorKind, Read};
+    use std::os::unix::fs::FileTypeExt;
+    let meta = std::fs::metadata(path)?;
+    if meta.is_dir() {
+        return Err(Error::new(ErrorKind::InvalidInput, "it is a directory"));
+    }
+    if !(meta.is_file() || fifo_ok && meta.file_type().is_fifo()) {
+        return Err(Error::new(ErrorKind::InvalidInput, "it is not a regular file (a device, fifo or socket)"));
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?.take(max + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > max {
+        return Err(Error::new(ErrorKind::FileTooLarge, format!("it is larger than {} MB", max >> 20)));
+    }
+    Ok(bytes)
+}

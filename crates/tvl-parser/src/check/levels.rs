@@ -940,7 +940,6 @@ fn banded(inline: &[BandValue], options: &[crate::syntax::Opt], owner: &str, cx:
                     std::io::ErrorKind::InvalidInput | std::io::ErrorKind::FileTooLarge => e.to_string(),
                     std::io::ErrorKind::NotFound => "no such file".to_string(),
                     std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
-                    _ if full.is_dir() => "it is a directory".to_string(),
                     _ => e.to_string(),
                 };
                 cx.push(
@@ -1077,21 +1076,5 @@ pub(crate) const MAX_DATA_FILE: u64 = 16 << 20;
 /// Reads a `file="…"` value: a regular file of at most [`MAX_DATA_FILE`] bytes
 /// (a fifo or device is refused rather than waited on or read forever).
 fn read_data_file(path: &std::path::Path) -> std::io::Result<Vec<u8>> {
-    use std::io::{Error, ErrorKind, Read};
-    let meta = std::fs::metadata(path)?;
-    if meta.is_dir() {
-        return Err(Error::new(ErrorKind::InvalidInput, "it is a directory"));
-    }
-    if !meta.is_file() {
-        return Err(Error::new(ErrorKind::InvalidInput, "it is not a regular file"));
-    }
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)?.take(MAX_DATA_FILE + 1).read_to_end(&mut bytes)?;
-    if bytes.len() as u64 > MAX_DATA_FILE {
-        return Err(Error::new(
-            ErrorKind::FileTooLarge,
-            format!("it is larger than {} MB, too large for a table of band values", MAX_DATA_FILE >> 20),
-        ));
-    }
-    Ok(bytes)
+    crate::read_limited(path, MAX_DATA_FILE, false)
 }
