@@ -81,20 +81,6 @@ fn band_sums(track: &Track, numbers: &[i32], threads: usize) -> Result<Sums, Sol
             // the band of each point (if any) in amortised constant time.
             let mut k = 0;
             plan.sweep_with_step::<false>(&hz, d_omega, &mut work, |b| {
-                let (i0, i1) = (start + b.first, start + b.first + b.len);
-                while k < ranges.len() && ranges[k].end <= i0 {
-                    k += 1;
-                }
-                if k < ranges.len() && ranges[k].start <= i0 && i1 <= ranges[k].end {
-                    // The whole block in one band (the common case on a fine grid).
-                    let [f, v, a] = b.floor_energy();
-                    let s = &mut sums[k];
-                    s[0] += f;
-                    s[1] += v;
-                    s[2] += a;
-                    s[3] += b.len as f64;
-                    return;
-                }
                 for l in 0..b.len {
                     let i = start + b.first + l;
                     while k < ranges.len() && ranges[k].end <= i {

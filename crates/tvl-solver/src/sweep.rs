@@ -404,11 +404,6 @@ impl<'w> Block<'w> {
         }
     }
 
-    /// Σ over the block's frequencies of |F_floor|², |v_t|² and |a_t|².
-    pub fn floor_energy(&self) -> [f64; 3] {
-        self.work.floor.map(|q| (0..self.len).map(|l| q.re[l] * q.re[l] + q.im[l] * q.im[l]).sum())
-    }
-
     /// The floor quantities at lane `l`.
     pub fn floor(&self, l: usize) -> Floor {
         let [f, v, a] = &self.work.floor;
