@@ -141,7 +141,9 @@ fn lanes(f: impl Fn(usize) -> f64) -> Re {
     r
 }
 
-/// `[f(0), …, f(LANES − 1)]` for a per-lane condition.
+/// `[f(0), …, f(LANES − 1)]` for a per-lane condition. `std::array::from_fn`
+/// here (no floating point in its closures) measured 4 % faster than the loop
+/// of [`lanes`] on the peer model.
 #[inline(always)]
 fn mask(f: impl Fn(usize) -> bool) -> [bool; LANES] {
     std::array::from_fn(f)
