@@ -203,33 +203,28 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
 /// response that died out below the floating-point range (−∞ dB, `null` in
 /// JSON), or an insertion loss between two such responses (NaN).
 fn warn_non_finite(src: &Source, sol: &tvl_solver::ModelSolution) {
-    let bad = |v: &[f64], layout: &tvl_solver::BandLayout| -> Vec<String> {
-        v.iter().zip(&layout.nominal_hz).filter(|(x, _)| !x.is_finite()).map(|(_, n)| fmt_hz(*n)).collect()
+    // "the 125, 160 Hz bands" where `v` is not finite, if anywhere.
+    let bad = |v: &[f64], layout: &tvl_solver::BandLayout| -> Option<String> {
+        let bands: Vec<String> =
+            v.iter().zip(&layout.nominal_hz).filter(|(x, _)| !x.is_finite()).map(|(_, n)| fmt_hz(*n)).collect();
+        let plural = if bands.len() == 1 { "" } else { "s" };
+        (!bands.is_empty()).then(|| format!("the {} Hz band{plural}", bands.join(", ")))
     };
     for t in &sol.tracks {
-        let bands = bad(&t.bands.floor_velocity_db, &t.bands.layout);
-        if !bands.is_empty() {
+        if let Some(bands) = bad(&t.bands.floor_velocity_db, &t.bands.layout) {
             eprintln!(
                 "tvl: {}: warning: track `{}`: the floor velocity is zero or below the floating-point range (−∞ dB) \
-                 in the {} Hz band{}: nothing measurable reaches the floor there",
-                src.name,
-                t.name,
-                bands.join(", "),
-                if bands.len() == 1 { "" } else { "s" }
+                 in {bands}: nothing measurable reaches the floor there",
+                src.name, t.name
             );
         }
     }
     for c in &sol.comparisons {
-        let bands = bad(&c.bands.il_acceleration_db, &c.bands.layout);
-        if !bands.is_empty() {
+        if let Some(bands) = bad(&c.bands.il_acceleration_db, &c.bands.layout) {
             eprintln!(
-                "tvl: {}: warning: insertion loss of `{}` against `{}` is not a number in the {} Hz band{}: \
+                "tvl: {}: warning: insertion loss of `{}` against `{}` is not a number in {bands}: \
                  a floor response there is below the floating-point range",
-                src.name,
-                sol.tracks[c.track].name,
-                sol.tracks[c.reference].name,
-                bands.join(", "),
-                if bands.len() == 1 { "" } else { "s" }
+                src.name, sol.tracks[c.track].name, sol.tracks[c.reference].name
             );
         }
     }
