@@ -68,12 +68,11 @@ pub fn check_bytes_in(
 /// line), and a file longer than `max` are errors whose text says which.
 pub fn read_limited(path: &std::path::Path, max: u64, fifo_ok: bool) -> std::io::Result<Vec<u8>> {
     use std::io::{Error, ErrorKind, Read};
-    use std::os::unix::fs::FileTypeExt;
     let meta = std::fs::metadata(path)?;
     if meta.is_dir() {
         return Err(Error::new(ErrorKind::InvalidInput, "it is a directory"));
     }
-    if !(meta.is_file() || fifo_ok && meta.file_type().is_fifo()) {
+    if !(meta.is_file() || fifo_ok && is_fifo(&meta)) {
         return Err(Error::new(ErrorKind::InvalidInput, "it is not a regular file (a device, fifo or socket)"));
     }
     let mut bytes = Vec::new();
@@ -82,4 +81,17 @@ pub fn read_limited(path: &std::path::Path, max: u64, fifo_ok: bool) -> std::io:
         return Err(Error::new(ErrorKind::FileTooLarge, format!("it is larger than {} MB", max >> 20)));
     }
     Ok(bytes)
+}
+
+#[cfg(unix)]
+fn is_fifo(meta: &std::fs::Metadata) -> bool {
+    use std::os::unix::fs::FileTypeExt;
+    meta.file_type().is_fifo()
+}
+
+/// Windows has no named pipes in the file system that a shell's `<(…)` would
+/// hand over, so only regular files are read there.
+#[cfg(not(unix))]
+fn is_fifo(_meta: &std::fs::Metadata) -> bool {
+    false
 }
