@@ -191,19 +191,28 @@ fn limit_threads() {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // From here, an `exit()` from inside (a plugin's) is a failed run, not a
+    // success: see `output::guard`. The run ends by returning from `main`.
+    output::guard::start();
+    let code = run(cli);
+    output::guard::finish();
+    ExitCode::from(code)
+}
+
+fn run(cli: Cli) -> u8 {
     // The language server loads no plugin before its client allows it.
     if let Command::Lsp(args) = &cli.command {
-        return ExitCode::from(lsp::run(args, &cli.plugins, cli.no_plugins));
+        return lsp::run(args, &cli.plugins, cli.no_plugins);
     }
     limit_threads();
     let env = match Env::new(&cli) {
         Ok(env) => env,
         Err(msg) => {
             eprintln!("tvl: {msg}");
-            return ExitCode::from(2);
+            return 2;
         }
     };
-    let code = match cli.command {
+    match cli.command {
         Command::Check(args) => check::run(&args, &env),
         Command::Solve(args) => solve::run(&args, &env),
         Command::Plot(args) => plot::run(&args, &env),
@@ -211,6 +220,5 @@ fn main() -> ExitCode {
         Command::Optimize(args) => optimize::run(&args, &env),
         Command::Damping(args) => damping::run(&args),
         Command::Lsp(_) => unreachable!("the language server is started above"),
-    };
-    ExitCode::from(code)
+    }
 }
