@@ -71,6 +71,20 @@ pub fn check(source: &str, registry: &Registry, plugins: Plugins<'_>) -> Checked
 /// Check a whole file that lives in folder `dir`: `file="…"` values are read
 /// relative to it. Without a folder, a `file=` value is an error.
 pub fn check_in(source: &str, registry: &Registry, plugins: Plugins<'_>, dir: Option<&std::path::Path>) -> Checked {
+    check_with(source, registry, plugins, dir, &[])
+}
+
+/// [`check_in`], where `file="…"` values may also be read from the folders
+/// `allowed` (and below). Without them, a data file must lie in the folder of
+/// the .tvl file or below it: an absolute path, a path through `..` or a
+/// symbolic link that leads out of the folder is refused.
+pub fn check_with(
+    source: &str,
+    registry: &Registry,
+    plugins: Plugins<'_>,
+    dir: Option<&std::path::Path>,
+    allowed: &[std::path::PathBuf],
+) -> Checked {
     let source = syntax::without_bom(source);
     let source = source.as_ref();
     let (tree, mut diags) = syntax::parse(source);
@@ -81,6 +95,7 @@ pub fn check_in(source: &str, registry: &Registry, plugins: Plugins<'_>, dir: Op
         skip_plugins: None,
         unloaded_kinds: false,
         dir: dir.map(std::path::Path::to_path_buf),
+        allowed: allowed.to_vec(),
         profiles: HashMap::new(),
         profile_layers: Vec::new(),
     };
@@ -106,6 +121,8 @@ struct Cx {
     unloaded_kinds: bool,
     /// The folder of the file, for `file="…"` values.
     dir: Option<std::path::PathBuf>,
+    /// More folders `file="…"` values may be read from (`--allow-path`).
+    allowed: Vec<std::path::PathBuf>,
     /// The `profile` statements, by name, with where each name stands.
     profiles: HashMap<String, (Option<profile::Profile>, Span)>,
     /// The layers with `E=PROFILE`, by their statement's source.

@@ -17,7 +17,7 @@ pub mod render;
 pub mod syntax;
 pub mod units;
 
-pub use check::{check, check_in, Checked, PluginHost, Plugins, MAX_GRID_POINTS};
+pub use check::{check, check_in, check_with, Checked, PluginHost, Plugins, MAX_GRID_POINTS};
 pub use diagnostic::{Code, Diagnostic, Severity, Span};
 pub use registry::Registry;
 
@@ -35,8 +35,20 @@ pub fn check_bytes_in(
     plugins: Plugins<'_>,
     dir: Option<&std::path::Path>,
 ) -> (String, Checked) {
+    check_bytes_with(bytes, registry, plugins, dir, &[])
+}
+
+/// [`check_bytes_in`] that may also read `file="…"` values from the folders
+/// `allowed` (see [`check_with`]).
+pub fn check_bytes_with(
+    bytes: &[u8],
+    registry: &Registry,
+    plugins: Plugins<'_>,
+    dir: Option<&std::path::Path>,
+    allowed: &[std::path::PathBuf],
+) -> (String, Checked) {
     match std::str::from_utf8(bytes) {
-        Ok(s) => (s.to_string(), check_in(s, registry, plugins, dir)),
+        Ok(s) => (s.to_string(), check_with(s, registry, plugins, dir, allowed)),
         Err(e) => {
             let at = e.valid_up_to();
             let text = String::from_utf8_lossy(bytes).into_owned();

@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use tvl_parser::{check, check_in, ir, Code, Plugins, Registry};
+use tvl_parser::{check, check_in, check_with, ir, Code, Plugins, Registry};
 
 /// A fresh folder for one test.
 fn folder(name: &str) -> PathBuf {
@@ -110,6 +110,73 @@ fn every_problem_of_the_file_is_reported_at_the_file_value() {
         let c = check_in(&text, &Registry::builtin(), Plugins::Unsupported, Some(&dir));
         let got: Vec<(Code, &str)> = c.diagnostics.iter().map(|d| (d.code, d.message.as_str())).collect();
         assert_eq!(got, [(code, message)], "{name}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The messages of checking a `transfer … file="{name}"` in `dir`.
+fn messages(name: &str, dir: &Path, allowed: &[PathBuf]) -> Vec<String> {
+    let text = file(&format!("transfer building method=measured file=\"{name}\""), "");
+    let c = check_with(&text, &Registry::builtin(), Plugins::Unsupported, Some(dir), allowed);
+    c.diagnostics.iter().map(|d| d.message.clone()).collect()
+}
+
+#[test]
+fn a_data_file_outside_the_folder_is_refused_unless_allowed() {
+    let root = folder("outside");
+    let model = root.join("model");
+    let data = root.join("data");
+    std::fs::create_dir_all(model.join("sub")).unwrap();
+    std::fs::create_dir_all(&data).unwrap();
+    let csv = "band,value\n20,-38\n25,-38\n31.5,-38\n40,-38\n";
+    std::fs::write(data.join("t.csv"), csv).unwrap();
+    std::fs::write(model.join("sub/t.csv"), csv).unwrap();
+    let absolute = data.join("t.csv").display().to_string();
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(data.join("t.csv"), model.join("link.csv")).unwrap();
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(&data, model.join("linked-dir")).unwrap();
+    let mut refused = vec![
+        ("../data/t.csv", "the path leads out of the folder of the .tvl file"),
+        ("sub/../../data/t.csv", "the path leads out of the folder of the .tvl file"),
+        ("../data/missing.csv", "the path leads out of the folder of the .tvl file"),
+        ("../nowhere/missing.csv", "the path leads out of the folder of the .tvl file"),
+        (absolute.as_str(), "an absolute path is refused"),
+    ];
+    if cfg!(unix) {
+        refused.push(("link.csv", "the path leads out of the folder of the .tvl file"));
+        refused.push(("linked-dir/t.csv", "the path leads out of the folder of the .tvl file"));
+    }
+    for (name, why) in &refused {
+        let got = messages(name, &model, &[]);
+        assert_eq!(got, [format!("cannot read `{name}`: {why}")], "{name}");
+        // Allowed: read as any file inside.
+        assert_eq!(messages(name, &model, std::slice::from_ref(&data)).len(), usize::from(name.contains("missing")), "{name}");
+    }
+    // Inside, through `..` that stays inside, is read.
+    assert!(messages("sub/../sub/t.csv", &model, &[]).is_empty());
+    assert!(messages("sub/t.csv", &model, &[]).is_empty());
+    // The same rule for `check_in` (the language server's default).
+    let text = file("transfer building method=measured file=\"../data/t.csv\"", "");
+    assert!(check_in(&text, &Registry::builtin(), Plugins::Unsupported, Some(&model)).has_errors());
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn a_data_file_is_not_echoed_and_cannot_write_escape_sequences() {
+    let dir = folder("echo");
+    let long = "9".repeat(5000);
+    std::fs::write(
+        dir.join("t.csv"),
+        format!("band,value\n20,-38\n\x1b[2J\x1b]0;owned\x07,1\n25,{long}\n31.5,-38{}\n", "x".repeat(300)),
+    )
+    .unwrap();
+    let got = messages("t.csv", &dir, &[]);
+    assert_eq!(got.len(), 3, "{got:#?}");
+    assert!(got[0].starts_with("`t.csv` line 3: expected `band,value`, found `\\u{1b}[2J\\u{1b}]0;owned\\u{7},1`"), "{}", got[0]);
+    for m in &got {
+        assert!(!m.chars().any(|c| c.is_control()), "{m:?}");
+        assert!(m.len() < 200, "a data file echoed at length: {} bytes", m.len());
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

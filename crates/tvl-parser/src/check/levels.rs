@@ -921,7 +921,21 @@ fn banded(inline: &[BandValue], options: &[crate::syntax::Opt], owner: &str, cx:
             out.ok = false;
             continue;
         };
-        let full = dir.join(&path.text);
+        let full = match data_path(&dir, &path.text, &cx.allowed) {
+            Ok(full) => full,
+            Err(why) => {
+                cx.push(
+                    Diagnostic::new(Code::UnknownName, span, format!("cannot read `{}`: {why}", path.text))
+                        .with_label("outside the file's folder")
+                        .with_help(
+                            "data files are read from the folder of the .tvl file and below; to read another \
+                             folder, give `--allow-path DIR` (e.g. `tvl solve --allow-path ../data model.tvl`)",
+                        ),
+                );
+                out.ok = false;
+                continue;
+            }
+        };
         let text = match read_data_file(&full) {
             Ok(bytes) => match String::from_utf8(bytes) {
                 Ok(t) => t,
@@ -961,7 +975,9 @@ fn banded(inline: &[BandValue], options: &[crate::syntax::Opt], owner: &str, cx:
             data_lines += 1;
             let fields: Vec<&str> = line.split(',').map(str::trim).collect();
             let parsed = match fields[..] {
-                [b, v] => split_quantity(b, span).zip(split_quantity(v, span)),
+                // A field longer than any band or value is a bad row, shown
+                // only by a short excerpt (not echoed whole in messages).
+                [b, v] if b.len().max(v.len()) <= MAX_FIELD => split_quantity(b, span).zip(split_quantity(v, span)),
                 _ => None,
             };
             let Some((mut band, value)) = parsed else {
@@ -1040,11 +1056,72 @@ fn split_quantity(text: &str, span: Span) -> Option<Quantity> {
     Some(Quantity { number, number_span: span, unit, span })
 }
 
+/// Longest field of a `file="…"` row read, bytes (`31.5`, `-38.2dB`).
+const MAX_FIELD: usize = 40;
+
+/// A short excerpt of a data file's line for a message: at most 40
+/// characters, control characters escaped (`\u{1b}`), so a file cannot write
+/// to the terminal through a diagnostic.
 fn short_text(s: &str) -> String {
+    let cut: String = s.chars().take(40).collect();
+    let mut shown: String = cut.chars().flat_map(|c| {
+        if c.is_control() { c.escape_unicode().collect::<Vec<_>>() } else { vec![c] }
+    }).collect();
     if s.chars().count() > 40 {
-        format!("{}…", s.chars().take(40).collect::<String>())
-    } else {
-        s.to_string()
+        shown.push('…');
+    }
+    shown
+}
+
+/// Where the data file written `written` in a .tvl file of folder `dir` is,
+/// if it may be read: inside `dir` (or one of the `allowed` folders), after
+/// following `..` and symbolic links. An absolute path, or one that leads out,
+/// is refused with the reason. A file that does not exist is left for the
+/// read to report, unless its very path leads out.
+fn data_path(
+    dir: &std::path::Path,
+    written: &str,
+    allowed: &[std::path::PathBuf],
+) -> Result<std::path::PathBuf, String> {
+    use std::path::{Component, Path};
+    let p = Path::new(written);
+    let full = dir.join(p);
+    // An absolute path is read only from an allowed folder, even one that
+    // names the file's own folder (a model that moves keeps its data).
+    let absolute = p.is_absolute() || p.has_root();
+    let inside = |c: &Path| {
+        (!absolute).then_some(dir)
+            .into_iter()
+            .chain(allowed.iter().map(|a| a.as_path()))
+            .filter_map(|d| std::fs::canonicalize(d).ok())
+            .any(|d| c.starts_with(d))
+    };
+    // The file after links, or, when it is not there, its folder after links.
+    let resolved = std::fs::canonicalize(&full).ok().or_else(|| {
+        let name = full.file_name()?;
+        std::fs::canonicalize(full.parent()?).ok().map(|d| d.join(name))
+    });
+    let refused = || {
+        if absolute {
+            "an absolute path is refused".to_string()
+        } else {
+            "the path leads out of the folder of the .tvl file".to_string()
+        }
+    };
+    match resolved {
+        Some(c) if inside(&c) => Ok(full),
+        Some(_) => Err(refused()),
+        // Not even its folder is there: a path that stays inside by its very
+        // words is read (and reported missing); one that does not is refused.
+        None => {
+            let lexical_inside =
+                !absolute && !p.components().any(|c| matches!(c, Component::ParentDir | Component::Prefix(_)));
+            if lexical_inside {
+                Ok(full)
+            } else {
+                Err(refused())
+            }
+        }
     }
 }
 
