@@ -46,9 +46,10 @@ pub fn run(args: &CheckArgs, env: &crate::Env) -> u8 {
                 let warnings = diags.len() - errors;
                 if errors == 0 && src.checked.model.is_none() {
                     println!(
-                        "{}: no errors in what could be checked — components of plugin kinds were not checked{}",
+                        "{}: no errors in what could be checked — components of plugin kinds were not checked{}{}",
                         src.name,
-                        if warnings > 0 { format!(" ({warnings} warning{})", plural(warnings)) } else { String::new() }
+                        if warnings > 0 { format!(" ({warnings} warning{})", plural(warnings)) } else { String::new() },
+                        if env.no_plugins { "" } else { "; no plugin code was run: give --plugins to check them with their plugins" }
                     );
                 } else if errors == 0 {
                     let model = src.checked.model.as_ref();

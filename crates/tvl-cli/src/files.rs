@@ -15,15 +15,38 @@ pub struct Source {
     pub dir: std::path::PathBuf,
 }
 
+/// The folders `--allow-path` names, canonical: `file="…"` values may be
+/// read there too (and by the language server).
+static ALLOWED: std::sync::OnceLock<Vec<std::path::PathBuf>> = std::sync::OnceLock::new();
+
+/// Set the `--allow-path` folders once, at start; each must be a folder.
+pub fn allow_paths(dirs: &[std::path::PathBuf]) -> Result<(), String> {
+    let mut canonical = Vec::new();
+    for d in dirs {
+        match std::fs::canonicalize(d) {
+            Ok(c) if c.is_dir() => canonical.push(c),
+            Ok(_) => return Err(format!("--allow-path `{}`: not a folder", d.display())),
+            Err(e) => return Err(format!("--allow-path `{}`: {}", d.display(), io_reason(&e))),
+        }
+    }
+    let _ = ALLOWED.set(canonical);
+    Ok(())
+}
+
+/// The `--allow-path` folders (none unless given).
+pub fn allowed_paths() -> &'static [std::path::PathBuf] {
+    ALLOWED.get().map_or(&[], Vec::as_slice)
+}
+
 /// Read and check one file. `Err` is an I/O problem (exit status 2).
 pub fn load(path: &Path, registry: &Registry, plugins: Plugins<'_>) -> Result<Source, String> {
-    let name = path.display().to_string();
+    let name = tvl_parser::render::escape_controls(&path.display().to_string()).into_owned();
     let bytes = read_input(path).map_err(|e| format!("cannot read `{name}`: {}", io_reason(&e)))?;
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => Path::new(".").to_path_buf(),
     };
-    let (text, checked) = tvl_parser::check_bytes_in(&bytes, registry, plugins, Some(&dir));
+    let (text, checked) = tvl_parser::check_bytes_with(&bytes, registry, plugins, Some(&dir), allowed_paths());
     Ok(Source { name, text, checked, dir })
 }
 

@@ -27,20 +27,53 @@ use tvl_parser::{Plugins, Registry};
 /// loss comparisons between them. tvl solves the paper's one-dimensional
 /// wagon–track–tunnel model per frequency and reports floor vibration,
 /// third-octave bands and insertion losses.
+///
+/// Trust: a `plugin "lib"` statement names code. tvl runs none unless asked —
+/// `--plugins` lets a file's `plugin` statements load their libraries,
+/// `--plugin PATH` loads one library; without them `check` checks everything
+/// but the components of plugin kinds (and says so) and the commands that
+/// need numbers refuse. `file="…"` data is read only from the .tvl file's
+/// folder and below, unless `--allow-path DIR`. A run ended from inside by
+/// `exit()` (a plugin) exits with status 70, never 0.
 #[derive(Parser, Debug)]
 #[command(name = "tvl", version, about, long_about, after_help = EXAMPLES)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
-    /// Load component kinds from this plugin library (repeatable). Plugins
-    /// are also loaded by `plugin "path"` statements, resolved relative to the
-    /// .tvl file and then along TVL_PLUGIN_PATH.
+    #[command(flatten)]
+    trust: Trust,
+}
+
+/// What a run may read and run beyond the .tvl file itself. Every option of
+/// trust is here, global to all commands.
+#[derive(clap::Args, Debug)]
+struct Trust {
+    /// Load component kinds from this plugin library (repeatable): its code
+    /// runs in tvl. Naming a library here is consent to run it.
     #[arg(long = "plugin", global = true, value_name = "PATH")]
     plugins: Vec<PathBuf>,
-    /// Load no plugin library at all; components of plugin kinds get a warning
-    /// and are not checked.
+    /// Let the file's `plugin "path"` statements load their libraries
+    /// (resolved relative to the .tvl file, then along TVL_PLUGIN_PATH).
+    /// Without it no plugin code runs: `check` checks everything but the
+    /// components of plugin kinds and says so; `solve`, `plot` and `optimize`
+    /// refuse a file that needs a plugin kind's numbers.
+    #[arg(long = "plugins", global = true)]
+    allow_plugins: bool,
+    /// Evaluate plugin kinds in a child process (a worker re-running tvl)
+    /// instead of in tvl itself: a plugin that crashes or calls `exit` ends
+    /// only the worker, and that becomes a diagnostic. Slower.
+    #[arg(long, global = true)]
+    isolate_plugins: bool,
+    /// Load no plugin library at all, whatever else is given; components of
+    /// plugin kinds get a warning and are not checked.
     #[arg(long, global = true)]
     no_plugins: bool,
+    /// Also read `file="…"` data files from this folder and below
+    /// (repeatable). Without it a data file must be in the .tvl file's folder
+    /// or below: absolute paths and paths leading out (`..`, symbolic links)
+    /// are refused.
+    #[arg(long = "allow-path", global = true, value_name = "DIR")]
+    allow_paths: Vec<PathBuf>,
     /// Say which plugin libraries were loaded, from where.
     #[arg(long, short, global = true)]
     verbose: bool,
@@ -116,32 +149,49 @@ enum Command {
     /// Plugins are loaded only when the client sets the initialization option
     /// `{"loadPlugins": true}`.
     Lsp(lsp::LspArgs),
+    /// A worker of `--isolate-plugins`: loads one library and answers its
+    /// parent's stiffness requests on standard input and output.
+    #[command(name = "__plugin-worker", hide = true)]
+    PluginWorker {
+        library: PathBuf,
+    },
 }
 
 /// What every command shares: the registry of kinds and how plugins load.
 pub struct Env {
     pub registry: Registry,
     pub no_plugins: bool,
+    /// `--plugins`: `plugin` statements load their libraries.
+    pub allow_plugins: bool,
     pub verbose: bool,
 }
 
+/// Why a file's `plugin` statements were not loaded.
+const NOT_ASKED: &str = "plugin code runs only when asked: give `--plugins` to load the libraries the file names";
+const NO_PLUGINS: &str = "--no-plugins was given";
+
 impl Env {
     /// The built-in kinds plus those of every `--plugin` library.
-    fn new(cli: &Cli) -> Result<Self, String> {
+    fn new(trust: &Trust) -> Result<Self, String> {
         let mut registry = Registry::builtin();
-        if !cli.no_plugins {
-            for p in &cli.plugins {
-                if !p.exists() {
+        if trust.isolate_plugins {
+            plugins::isolate();
+        }
+        if !trust.no_plugins {
+            for p in &trust.plugins {
+                if std::fs::metadata(p).is_err() {
                     return Err(format!("cannot load plugin `{}`: no such file", p.display()));
                 }
-                if p.is_dir() {
-                    return Err(format!("cannot load plugin `{}`: it is a folder, not a shared library", p.display()));
-                }
-                plugins::load_into(p, &mut registry, cli.verbose)
+                plugins::load_into(p, &mut registry, trust.verbose)
                     .map_err(|e| format!("cannot load plugin `{}`: {e}", p.display()))?;
             }
         }
-        Ok(Env { registry, no_plugins: cli.no_plugins, verbose: cli.verbose })
+        Ok(Env {
+            registry,
+            no_plugins: trust.no_plugins,
+            allow_plugins: trust.allow_plugins,
+            verbose: trust.verbose,
+        })
     }
 
     /// Read and check a file for a command that needs its model: the
@@ -158,8 +208,14 @@ impl Env {
             let n = src.checked.diagnostics.iter().filter(|d| d.is_error()).count();
             if n > 0 {
                 eprintln!("{}: {n} error{}; nothing {done}", src.name, if n == 1 { "" } else { "s" });
+            } else if self.no_plugins {
+                eprintln!("{}: nothing {done}: components of plugin kinds were not loaded (--no-plugins)", src.name);
             } else {
-                eprintln!("{}: nothing {done}: components of plugin kinds were not loaded", src.name);
+                eprintln!(
+                    "{}: nothing {done}: components of plugin kinds need their plugin's code; give `--plugins` \
+                     to run the libraries the file names (or `--plugin PATH`)",
+                    src.name
+                );
             }
             return Err(1);
         }
@@ -169,7 +225,10 @@ impl Env {
     /// Read and check a file, loading the plugins it names.
     pub fn load(&self, path: &Path) -> Result<files::Source, String> {
         if self.no_plugins {
-            return files::load(path, &self.registry, Plugins::Skip { reason: "--no-plugins was given" });
+            return files::load(path, &self.registry, Plugins::Skip { reason: NO_PLUGINS });
+        }
+        if !self.allow_plugins {
+            return files::load(path, &self.registry, Plugins::Skip { reason: NOT_ASKED });
         }
         let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
         let mut host = plugins::FileHost { base, verbose: self.verbose };
@@ -191,6 +250,10 @@ fn limit_threads() {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // A plugin worker (`--isolate-plugins`): its ending is read by its parent.
+    if let Command::PluginWorker { library } = &cli.command {
+        return ExitCode::from(plugins::worker::serve(library));
+    }
     // From here, an `exit()` from inside (a plugin's) is a failed run, not a
     // success: see `output::guard`. The run ends by returning from `main`.
     output::guard::start();
@@ -200,12 +263,19 @@ fn main() -> ExitCode {
 }
 
 fn run(cli: Cli) -> u8 {
+    if let Err(msg) = files::allow_paths(&cli.trust.allow_paths) {
+        eprintln!("tvl: {msg}");
+        return 2;
+    }
     // The language server loads no plugin before its client allows it.
     if let Command::Lsp(args) = &cli.command {
-        return lsp::run(args, &cli.plugins, cli.no_plugins);
+        if cli.trust.isolate_plugins {
+            plugins::isolate();
+        }
+        return lsp::run(args, &cli.trust.plugins, cli.trust.no_plugins);
     }
     limit_threads();
-    let env = match Env::new(&cli) {
+    let env = match Env::new(&cli.trust) {
         Ok(env) => env,
         Err(msg) => {
             eprintln!("tvl: {msg}");
@@ -219,6 +289,6 @@ fn run(cli: Cli) -> u8 {
         Command::Fmt(args) => fmt::run(&args, &env),
         Command::Optimize(args) => optimize::run(&args, &env),
         Command::Damping(args) => damping::run(&args),
-        Command::Lsp(_) => unreachable!("the language server is started above"),
+        Command::Lsp(_) | Command::PluginWorker { .. } => unreachable!("started above"),
     }
 }

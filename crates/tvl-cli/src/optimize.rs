@@ -236,11 +236,12 @@ pub fn variant_text(src: &Source, model: &Model, ti: usize, idx: &[usize]) -> St
 fn evaluate(src: &Source, model: &Model, ti: usize, idx: &[usize]) -> Result<Design, (String, Vec<Diagnostic>)> {
     let text = variant_text(src, model, ti, idx);
     // The registry already holds the kinds of the file's plugins.
-    let checked = tvl_parser::check_in(
+    let checked = tvl_parser::check_with(
         &text,
         &src.checked.registry,
         Plugins::Skip { reason: "loaded once, for the file" },
         Some(&src.dir),
+        crate::files::allowed_paths(),
     );
     let Some(m) = checked.model.as_ref() else {
         return Err((text, checked.diagnostics));

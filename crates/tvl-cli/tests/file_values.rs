@@ -1,6 +1,7 @@
 //! `file="….csv"` end to end: `tvl solve` and `tvl optimize` read the band
 //! values relative to the .tvl file's folder (not the working folder) and give
-//! the same results as the values written inline.
+//! the same results as the values written inline; a file outside that folder
+//! is read only when `--allow-path` allows its folder.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -61,21 +62,29 @@ fn solve_and_optimize_read_csv_files_beside_the_model() {
     let elsewhere = std::env::temp_dir();
 
     let a = json(tvl().args(["solve", "--format", "json"]).arg(example("optimize.tvl")));
-    let b = json(tvl().current_dir(&elsewhere).args(["solve", "--format", "json"]).arg(&path));
+    // `../data` is outside the model's folder: refused, unless allowed.
+    let out = tvl().args(["check"]).arg(&path).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("cannot read `../data/forces.csv`: the path leads out of the folder"), "{err}");
+    assert!(err.contains("--allow-path"), "{err}");
+    let data = dir.join("data");
+    let allow = ["--allow-path", data.to_str().unwrap()];
+    let b = json(tvl().current_dir(&elsewhere).args(allow).args(["solve", "--format", "json"]).arg(&path));
     assert_eq!(a["limit"]["tracks"], b["limit"]["tracks"]);
     assert_eq!(a["excitations"], b["excitations"]);
     assert!(a["limit"]["tracks"].as_array().is_some_and(|t| !t.is_empty()));
     assert!(a["excitations"].as_array().is_some_and(|t| !t.is_empty()));
 
     let a = json(tvl().args(["optimize", "--format", "json"]).arg(example("optimize.tvl")));
-    let b = json(tvl().current_dir(&elsewhere).args(["optimize", "--format", "json"]).arg(&path));
+    let b = json(tvl().current_dir(&elsewhere).args(allow).args(["optimize", "--format", "json"]).arg(&path));
     assert_eq!(a["all"], b["all"]);
     assert_eq!(a["cheapest"], b["cheapest"]);
     assert_eq!(a["all"].as_array().map(Vec::len), Some(18));
 
     // A missing file is an error of the file (exit 1), shown at the `file=` value.
     std::fs::remove_file(dir.join("data/forces.csv")).unwrap();
-    let out = tvl().args(["check"]).arg(&path).output().unwrap();
+    let out = tvl().args(allow).args(["check"]).arg(&path).output().unwrap();
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("cannot read `../data/forces.csv`: no such file"), "{err}");

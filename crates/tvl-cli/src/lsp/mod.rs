@@ -94,6 +94,9 @@ fn serve(connection: &Connection, plugins: &[PathBuf], no_plugins: bool) -> Resu
     );
 
     let mut world = World::new(encoding, load_plugins, plugins);
+    if no_plugins {
+        world.skip_reason = world::NO_PLUGINS_REASON;
+    }
     for msg in &connection.receiver {
         match msg {
             Message::Request(req) => {

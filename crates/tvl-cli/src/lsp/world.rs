@@ -5,13 +5,16 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use lsp_types::Uri;
-use tvl_parser::{check_in, Checked, Plugins, Registry};
+use tvl_parser::{check_with, Checked, Plugins, Registry};
 
 use super::line_index::{Encoding, LineIndex};
 use crate::plugins;
 
 /// Why plugin statements are not loaded unless the client asks.
 pub const SKIP_REASON: &str = "plugins are loaded only when the client enables `loadPlugins`";
+/// Why they are not loaded when the server was started with `--no-plugins`
+/// (whatever the client asks).
+pub const NO_PLUGINS_REASON: &str = "the language server was started with `--no-plugins`";
 
 /// One open document, checked as of its last change.
 pub struct Document {
@@ -28,6 +31,8 @@ pub struct World {
     /// load their libraries, as in `tvl check`. Otherwise no library is ever
     /// loaded, and a `plugin` statement gets a warning.
     pub load_plugins: bool,
+    /// What a `plugin` statement's warning says when plugins are not loaded.
+    pub skip_reason: &'static str,
     /// The kinds known before any `plugin` statement (with the `--plugin`
     /// libraries once plugins are enabled).
     pub registry: Registry,
@@ -44,7 +49,7 @@ impl World {
                 }
             }
         }
-        World { encoding, load_plugins, registry, documents: HashMap::new() }
+        World { encoding, load_plugins, skip_reason: SKIP_REASON, registry, documents: HashMap::new() }
     }
 
     /// Store a document's new text and check it.
@@ -58,9 +63,10 @@ impl World {
             // server's working folder.
             let base = file_path(&uri).and_then(|p| p.parent().map(Path::to_path_buf)).unwrap_or_default();
             let mut host = plugins::FileHost { base, verbose: false };
-            check_in(&text, &self.registry, Plugins::Load(&mut host), dir)
+            check_with(&text, &self.registry, Plugins::Load(&mut host), dir, crate::files::allowed_paths())
         } else {
-            check_in(&text, &self.registry, Plugins::Skip { reason: SKIP_REASON }, dir)
+            let reason = self.skip_reason;
+            check_with(&text, &self.registry, Plugins::Skip { reason }, dir, crate::files::allowed_paths())
         };
         let index = LineIndex::new(&text, self.encoding);
         self.documents.insert(uri.clone(), Document { text, version, index, checked });
