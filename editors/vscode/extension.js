@@ -7,12 +7,14 @@
 
 const vscode = require("vscode");
 const { LanguageClient } = require("vscode-languageclient/node");
+const settings = require("./settings");
 
 let client;
 
 function serverOptions() {
   const config = vscode.workspace.getConfiguration("tvl");
-  const command = config.get("path") || "tvl";
+  // From the user's settings only: a workspace cannot choose what runs.
+  const command = settings.serverPath(config);
   return { command, args: ["lsp"] };
 }
 
@@ -23,8 +25,9 @@ function clientOptions() {
       { scheme: "file", language: "tvl" },
       { scheme: "untitled", language: "tvl" },
     ],
-    // Plugins are native code: the server loads none unless this is set.
-    initializationOptions: { loadPlugins: config.get("loadPlugins") === true },
+    // Plugins are native code: the server loads none unless the user (not a
+    // workspace's settings file) sets this.
+    initializationOptions: { loadPlugins: settings.loadPlugins(config) },
   };
 }
 

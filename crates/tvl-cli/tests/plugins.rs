@@ -1093,3 +1093,35 @@ fn the_language_servers_no_plugins_warning_is_accurate() {
     let out = run(&["lsp"], false);
     assert!(out.contains("plugins are loaded only when the client enables `loadPlugins`"), "{out}");
 }
+
+/// The C header and docs/plugins.md list every name the host reserves: the
+/// built-in kinds and statement keywords it passes to `host::load`.
+#[test]
+fn the_header_and_the_docs_list_every_reserved_name() {
+    let header = std::fs::read_to_string(workspace().join("crates/tvl-plugin/include/tvl_plugin.h")).unwrap();
+    let docs = std::fs::read_to_string(workspace().join("docs/plugins.md")).unwrap();
+    let header_list = &header[header.find("built-in kinds:").unwrap()..header.find("nor like a kind").unwrap()];
+    let docs_list = &docs[docs.find("### Reserved names").unwrap()..];
+    let docs_list = &docs_list[..docs_list.find("\n## ").unwrap()];
+    let words = |text: &str| -> Vec<String> {
+        text.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).map(str::to_owned).collect()
+    };
+    let (h, d) = (words(header_list), words(docs_list));
+    for name in tvl_parser::registry::BUILTIN_KINDS.iter().chain(tvl_parser::syntax::KEYWORDS.iter()) {
+        assert!(h.iter().any(|w| w == name), "`{name}` is reserved but not listed in tvl_plugin.h");
+        assert!(d.iter().any(|w| w == name), "`{name}` is reserved but not listed in docs/plugins.md");
+    }
+    // And each reserved name is refused at load.
+    let dir = scratch("reserved");
+    for name in ["choose", "profile", "rock"] {
+        let lib = c_plugin(
+            &dir,
+            &format!("named_{name}"),
+            &format!(r#"static const TvlKind KINDS[] = {{KIND("{name}", pspring)}}; PLUGIN(KINDS)"#),
+        );
+        let file = write(&dir, &format!("{name}.tvl"), &format!("{}{}", plugin_line(&lib), pad_track("t", "spring pad k=1GN/m")));
+        let (status, diags) = check_json(&file, &[]);
+        assert_eq!(status, 1);
+        assert_plugin_diagnostic(&diags, &[&format!("kind `{name}` is named like a built-in kind or keyword")]);
+    }
+}

@@ -24,9 +24,13 @@
  *    array have the same struct_size (a multiple of 8).
  *  - Strings are NUL-terminated UTF-8. Names are identifiers
  *    [A-Za-z_][A-Za-z0-9_]*. A doc may be NULL.
- *  - A kind may not be named like a built-in kind (mass spring mass_spring mat
- *    layer rock) or a statement keyword (tvl frequency bands plugin track
- *    spread load compare sweep); names are unique within a plugin.
+ *  - A kind may not be named like a reserved name, which the host refuses:
+ *      built-in kinds:     mass spring mass_spring mat layer rock
+ *      statement keywords: tvl frequency bands plugin track spread load
+ *                          compare sweep against transfer limit spectrum
+ *                          roughness cost choose profile
+ *    nor like a kind another loaded plugin defines; names are unique within
+ *    a plugin.
  *  - Parameter values are in SI units. min <= max; a default lies within
  *    [min, max] (respecting the exclusive flags); use -INFINITY / INFINITY for
  *    no bound.

@@ -278,7 +278,8 @@ pub enum PluginError {
     UnknownFlags { field: String, bits: u32 },
     /// Two kinds of the plugin share a name.
     DuplicateKind { kind: String },
-    /// A kind named like a built-in kind or keyword (or an already loaded kind).
+    /// A kind named like one of the `reserved` names given to [`load`]: the
+    /// built-in kinds and statement keywords (docs/plugins.md lists them).
     ReservedKind { kind: String },
     /// A kind with a thickness declares no `thickness` parameter.
     MissingThickness { kind: String },
@@ -317,18 +318,15 @@ impl fmt::Display for PluginError {
             }
             BadName { field, name } => write!(
                 f,
-                "`{name}` in field `{field}` is not a name (letters, digits and `_`, not starting \
-                 with a digit)"
+                "`{}` in field `{field}` is not a name (letters, digits and `_`, not starting \
+                 with a digit)",
+                name.escape_debug()
             ),
             UnknownFlags { field, bits } => {
                 write!(f, "unknown flag bits {bits:#x} in field `{field}` (built for a newer ABI?)")
             }
             DuplicateKind { kind } => write!(f, "the plugin declares kind `{kind}` twice"),
-            ReservedKind { kind } => write!(
-                f,
-                "kind `{kind}` is named like a built-in kind or keyword of tvl (or a kind already \
-                 loaded)"
-            ),
+            ReservedKind { kind } => write!(f, "kind `{kind}` is named like a built-in kind or keyword of tvl"),
             MissingThickness { kind } => write!(
                 f,
                 "bad parameter declaration: kind `{kind}` has a thickness but declares no \

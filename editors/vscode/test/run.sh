@@ -9,3 +9,4 @@ else
   npm install --no-audit --no-fund
 fi
 node test/grammar.test.js
+node test/settings.test.js
