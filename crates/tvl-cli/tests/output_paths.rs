@@ -141,5 +141,39 @@ fn devices_are_refused_as_inputs() {
     std::fs::write(&input, patched).unwrap();
     let out = tvl().arg("check").arg(&input).output().unwrap();
     assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(stderr(&out).contains("an absolute path is refused"), "{}", stderr(&out));
+    // Even where its folder is allowed.
+    let out = tvl().args(["--allow-path", "/dev", "check"]).arg(&input).output().unwrap();
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
     assert!(stderr(&out).contains("not a regular file"), "{}", stderr(&out));
+}
+
+/// A symbolic-link loop given as an output is an error for every command
+/// that writes one, and the links stay as they were.
+#[cfg(unix)]
+#[test]
+fn a_symlink_loop_as_output_is_an_error_not_a_replaced_link() {
+    let dir = scratch("link-loop");
+    let (a, b) = (dir.join("a.svg"), dir.join("b.svg"));
+    std::os::unix::fs::symlink(&b, &a).unwrap();
+    std::os::unix::fs::symlink(&a, &b).unwrap();
+    let table1 = example("table1.tvl");
+    let optimize = example("optimize.tvl");
+    let runs: Vec<Vec<&std::ffi::OsStr>> = vec![
+        vec!["solve".as_ref(), table1.as_os_str(), "-o".as_ref(), a.as_os_str()],
+        vec!["plot".as_ref(), table1.as_os_str(), "-o".as_ref(), a.as_os_str()],
+        vec!["optimize".as_ref(), optimize.as_os_str(), "-o".as_ref(), a.as_os_str()],
+        vec!["optimize".as_ref(), optimize.as_os_str(), "--plot".as_ref(), a.as_os_str()],
+    ];
+    for args in runs {
+        let out = tvl().args(&args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        assert!(stderr(&out).contains("symbolic link that leads to itself"), "{args:?}: {}", stderr(&out));
+        for l in [&a, &b] {
+            assert!(std::fs::symlink_metadata(l).unwrap().file_type().is_symlink(), "{args:?} replaced a link");
+        }
+        let names: Vec<String> =
+            std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+        assert_eq!(names.len(), 2, "{args:?} left {names:?}");
+    }
 }
