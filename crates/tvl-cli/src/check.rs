@@ -49,7 +49,11 @@ pub fn run(args: &CheckArgs, env: &crate::Env) -> u8 {
                         "{}: no errors in what could be checked — components of plugin kinds were not checked{}{}",
                         src.name,
                         if warnings > 0 { format!(" ({warnings} warning{})", plural(warnings)) } else { String::new() },
-                        if env.no_plugins { "" } else { "; no plugin code was run: give --plugins to check them with their plugins" }
+                        if env.no_plugins {
+                            ""
+                        } else {
+                            "; no plugin code was run: give --plugins to check them with their plugins"
+                        }
                     );
                 } else if errors == 0 {
                     let model = src.checked.model.as_ref();

@@ -152,9 +152,7 @@ enum Command {
     /// A worker of `--isolate-plugins`: loads one library and answers its
     /// parent's stiffness requests on standard input and output.
     #[command(name = "__plugin-worker", hide = true)]
-    PluginWorker {
-        library: PathBuf,
-    },
+    PluginWorker { library: PathBuf },
 }
 
 /// What every command shares: the registry of kinds and how plugins load.
@@ -186,12 +184,7 @@ impl Env {
                     .map_err(|e| format!("cannot load plugin `{}`: {e}", p.display()))?;
             }
         }
-        Ok(Env {
-            registry,
-            no_plugins: trust.no_plugins,
-            allow_plugins: trust.allow_plugins,
-            verbose: trust.verbose,
-        })
+        Ok(Env { registry, no_plugins: trust.no_plugins, allow_plugins: trust.allow_plugins, verbose: trust.verbose })
     }
 
     /// Read and check a file for a command that needs its model: the
@@ -257,7 +250,12 @@ fn main() -> ExitCode {
     // From here, an `exit()` from inside (a plugin's) is a failed run, not a
     // success: see `output::guard`. The run ends by returning from `main`.
     output::guard::start();
-    let code = run(cli);
+    // A panic that escapes is tvl's own failure (status 101), not an `exit`
+    // from inside: disarm the guard before it unwinds out of `main`.
+    let code = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(cli))).unwrap_or_else(|panic| {
+        output::guard::finish();
+        std::panic::resume_unwind(panic)
+    });
     output::guard::finish();
     ExitCode::from(code)
 }

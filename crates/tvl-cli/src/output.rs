@@ -208,7 +208,6 @@ mod cleanup {
 /// temporary file beside the untouched old output.
 #[cfg(not(unix))]
 mod cleanup {
-    pub fn remove_now() {}
     pub fn arm(_tmp: &std::path::Path) {}
     pub fn disarm() {}
 }
@@ -223,6 +222,9 @@ pub mod guard {
     use std::sync::atomic::{AtomicBool, Ordering};
 
     /// The exit status of a run ended from inside (by a plugin's `exit`).
+    /// (Unix only: elsewhere there is no handler, and an `exit` from inside
+    /// keeps its status.)
+    #[cfg_attr(not(unix), allow(dead_code))]
     pub const EXIT_ABORTED: u8 = 70;
 
     static RUNNING: AtomicBool = AtomicBool::new(false);

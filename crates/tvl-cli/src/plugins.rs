@@ -66,7 +66,8 @@ impl ExternalStiffness for PluginKind {
         &self.0.name
     }
     fn stiffness(&self, values: &[f64], omega: f64, area: f64, depth: f64) -> Result<RawStiffness, String> {
-        let k = self.0.stiffness(values, omega, area, depth).map_err(|e| escape_controls(&e.to_string()).into_owned())?;
+        let k =
+            self.0.stiffness(values, omega, area, depth).map_err(|e| escape_controls(&e.to_string()).into_owned())?;
         Ok([[k[0].0, k[0].1], [k[1].0, k[1].1], [k[2].0, k[2].1], [k[3].0, k[3].1]])
     }
 }
@@ -205,7 +206,9 @@ pub fn load_into(path: &Path, registry: &mut Registry, verbose: bool) -> Result<
             let plugin = if ISOLATE.load(Ordering::SeqCst) {
                 worker::spawn(&shown)?
             } else {
-                Library::in_process(host::load(path, &reserved()).map_err(|e| escape_controls(&e.to_string()).into_owned())?)
+                Library::in_process(
+                    host::load(path, &reserved()).map_err(|e| escape_controls(&e.to_string()).into_owned())?,
+                )
             };
             LOADED.lock().unwrap_or_else(|e| e.into_inner()).push((shown.clone(), plugin.clone()));
             plugin
@@ -429,8 +432,15 @@ pub mod worker {
     /// The worker's side: load `path`, describe it, answer until stdin ends.
     /// The exit status is 0 when the host closed the pipe, 1 otherwise.
     pub fn serve(path: &Path) -> u8 {
-        let mut out = BufWriter::new(io::stdout().lock());
-        let mut input = BufReader::new(io::stdin().lock());
+        let (input, output) = match protocol_pipes() {
+            Ok(pipes) => pipes,
+            Err(e) => {
+                eprintln!("tvl: plugin worker: {e}");
+                return 1;
+            }
+        };
+        let mut out = BufWriter::new(output);
+        let mut input = BufReader::new(input);
         let plugin = match host::load(path, &reserved()) {
             Ok(p) => p,
             Err(e) => {
@@ -478,6 +488,41 @@ pub mod worker {
                 return 1;
             }
         }
+    }
+
+    /// The worker's ends of the protocol: its original standard input and
+    /// output, moved to new descriptors, while descriptors 0 and 1 become
+    /// `/dev/null` and standard error — so a plugin that prints (or reads)
+    /// cannot corrupt the protocol with its own bytes.
+    #[cfg(unix)]
+    fn protocol_pipes() -> io::Result<(std::fs::File, std::fs::File)> {
+        use std::os::fd::FromRawFd;
+        // SAFETY: dup and dup2 on the process's own standard descriptors; the
+        // new descriptors are owned by the returned files alone.
+        unsafe {
+            let input = libc::dup(0);
+            let output = libc::dup(1);
+            if input < 0 || output < 0 {
+                return Err(io::Error::last_os_error());
+            }
+            let null = std::fs::File::open("/dev/null")?;
+            use std::os::fd::AsRawFd;
+            if libc::dup2(null.as_raw_fd(), 0) < 0 || libc::dup2(2, 1) < 0 {
+                return Err(io::Error::last_os_error());
+            }
+            for fd in [input, output] {
+                libc::fcntl(fd, libc::F_SETFD, libc::FD_CLOEXEC);
+            }
+            Ok((std::fs::File::from_raw_fd(input), std::fs::File::from_raw_fd(output)))
+        }
+    }
+
+    /// Elsewhere the protocol uses standard input and output as they are (a
+    /// plugin that prints to standard output breaks the protocol, which the
+    /// host then reports as a failed worker).
+    #[cfg(not(unix))]
+    fn protocol_pipes() -> io::Result<(io::Stdin, io::Stdout)> {
+        Ok((io::stdin(), io::stdout()))
     }
 
     /// The host's end of one worker.

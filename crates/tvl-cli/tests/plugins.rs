@@ -811,7 +811,10 @@ fn a_library_named_twice_is_loaded_once() {
     assert_eq!(status, 1);
     assert_plugin_diagnostic(
         &diags,
-        &["kind `pspring` of plugin `cplugin` is already defined by plugin `cplugin`", "two plugins cannot define the same kind"],
+        &[
+            "kind `pspring` of plugin `cplugin` is already defined by plugin `cplugin`",
+            "two plugins cannot define the same kind",
+        ],
     );
     assert!(!diags.iter().any(|d| d["message"].as_str().unwrap().contains("named like a built-in")), "{diags:#?}");
 }
@@ -837,8 +840,12 @@ fn a_missing_plugin_or_a_folder_is_named_as_such() {
     }
     let file = dir.join("t.tvl");
     std::fs::write(&file, format!("plugin \"kinds.so\"\n{}", std::fs::read_to_string(&example).unwrap())).unwrap();
-    let out =
-        std::process::Command::new(env!("CARGO_BIN_EXE_tvl")).arg("--plugins").arg("check").arg(&file).output().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_tvl"))
+        .arg("--plugins")
+        .arg("check")
+        .arg(&file)
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(1));
     assert!(
         String::from_utf8_lossy(&out.stderr).contains("kinds.so`: it is a folder"),
@@ -851,7 +858,8 @@ fn a_missing_plugin_or_a_folder_is_named_as_such() {
 
 /// A plugin whose constructor, run by `dlopen`, writes the file named by
 /// `TVL_TEST_MARKER`, and whose `pspring` calls `exit(0)` above 20 Hz when
-/// `TVL_TEST_EXIT` is set (or crashes when `TVL_TEST_CRASH` is).
+/// `TVL_TEST_EXIT` is set (or crashes when `TVL_TEST_CRASH` is; prints to
+/// standard output at every call when `TVL_TEST_PRINT` is).
 const MARKER: &str = r#"
 #include <stdlib.h>
 __attribute__((constructor)) static void mark(void) {
@@ -860,6 +868,7 @@ __attribute__((constructor)) static void mark(void) {
 }
 static int32_t exiting(const void *ud, const double *v, size_t n, double omega, double area,
                        double depth, double out[8], char *msg, size_t len) {
+    if (getenv("TVL_TEST_PRINT")) { printf("%s", "\x01\x02 garbage from the plugin\n"); fflush(stdout); }
     if (omega > 2.0 * 3.14159265358979 * 20.0) {
         if (getenv("TVL_TEST_EXIT")) exit(0);
         if (getenv("TVL_TEST_CRASH")) abort();
@@ -880,7 +889,8 @@ fn marker_setup(test: &str) -> (PathBuf, PathBuf, PathBuf) {
 fn check_runs_no_plugin_code_unless_asked() {
     let (dir, file, marker) = marker_setup("marker");
     let m = marker.to_str().unwrap();
-    for args in [vec!["check", s(&file)], vec!["check", "--format", "json", s(&file)], vec!["fmt", "--check", s(&file)]] {
+    for args in [vec!["check", s(&file)], vec!["check", "--format", "json", s(&file)], vec!["fmt", "--check", s(&file)]]
+    {
         let o = tvl_asked(&dir, &args, &[("TVL_TEST_MARKER", m)]);
         assert!(!marker.exists(), "tvl {args:?} ran the plugin's constructor:\n{}", stderr(&o));
         assert!(o.status.code().is_some());
@@ -956,7 +966,8 @@ fn a_plugin_calling_exit_mid_solve_is_not_success() {
 fn isolated_plugins_give_the_same_numbers() {
     let dir = scratch("isolated");
     let lib = c_plugin(&dir, "pspring", PSPRING);
-    let file = write(&dir, "m.tvl", &format!("{}{}", plugin_line(&lib), pad_track("t", "pspring pad k=500MN/m damp=10%")));
+    let file =
+        write(&dir, "m.tvl", &format!("{}{}", plugin_line(&lib), pad_track("t", "pspring pad k=500MN/m damp=10%")));
     let a = solve_json(&file, &[]);
     let b = solve_json(&file, &["--isolate-plugins"]);
     assert_same_track(&a["tracks"][0], &b["tracks"][0], 0.0);
@@ -1119,9 +1130,41 @@ fn the_header_and_the_docs_list_every_reserved_name() {
             &format!("named_{name}"),
             &format!(r#"static const TvlKind KINDS[] = {{KIND("{name}", pspring)}}; PLUGIN(KINDS)"#),
         );
-        let file = write(&dir, &format!("{name}.tvl"), &format!("{}{}", plugin_line(&lib), pad_track("t", "spring pad k=1GN/m")));
+        let file = write(
+            &dir,
+            &format!("{name}.tvl"),
+            &format!("{}{}", plugin_line(&lib), pad_track("t", "spring pad k=1GN/m")),
+        );
         let (status, diags) = check_json(&file, &[]);
         assert_eq!(status, 1);
         assert_plugin_diagnostic(&diags, &[&format!("kind `{name}` is named like a built-in kind or keyword")]);
     }
+}
+
+/// A plugin that prints to its standard output cannot corrupt the worker's
+/// protocol: the numbers are those of the quiet in-process run.
+#[test]
+fn a_printing_plugin_does_not_corrupt_the_isolated_protocol() {
+    let (dir, file, _) = marker_setup("printing");
+    let quiet = tvl_in(&dir, &["solve", s(&file), "--format", "json"], &[]);
+    assert_eq!(code(&quiet), 0, "{}", stderr(&quiet));
+    let loud = tvl_in(&dir, &["--isolate-plugins", "solve", s(&file), "--format", "json"], &[("TVL_TEST_PRINT", "1")]);
+    assert_eq!(code(&loud), 0, "{}", stderr(&loud));
+    assert_eq!(stdout(&quiet), stdout(&loud));
+    assert!(stderr(&loud).contains("garbage from the plugin"), "the plugin's output goes to standard error");
+}
+
+/// `--help` says how plugins and data files are trusted.
+#[test]
+fn help_says_what_runs_and_what_is_read() {
+    let o = tvl_asked(&workspace(), &["--help"], &[]);
+    assert_eq!(code(&o), 0);
+    let help = stdout(&o);
+    for needle in
+        ["--plugins", "--plugin <PATH>", "--isolate-plugins", "--no-plugins", "--allow-path <DIR>", "status 70"]
+    {
+        assert!(help.contains(needle), "`{needle}` not in --help:\n{help}");
+    }
+    let o = tvl_asked(&workspace(), &["check", "--help"], &[]);
+    assert!(stdout(&o).contains("--plugins"), "{}", stdout(&o));
 }

@@ -80,12 +80,16 @@ pub fn check_bytes_with(
 /// line), and a file longer than `max` are errors whose text says which.
 pub fn read_limited(path: &std::path::Path, max: u64, fifo_ok: bool) -> std::io::Result<Vec<u8>> {
     use std::io::{Error, ErrorKind, Read};
-    use std::os::unix::fs::FileTypeExt;
+    #[cfg(unix)]
+    let is_fifo = |m: &std::fs::Metadata| std::os::unix::fs::FileTypeExt::is_fifo(&m.file_type());
+    // Windows has no fifo a path names as a file.
+    #[cfg(not(unix))]
+    let is_fifo = |_: &std::fs::Metadata| false;
     let meta = std::fs::metadata(path)?;
     if meta.is_dir() {
         return Err(Error::new(ErrorKind::InvalidInput, "it is a directory"));
     }
-    if !(meta.is_file() || fifo_ok && meta.file_type().is_fifo()) {
+    if !(meta.is_file() || fifo_ok && is_fifo(&meta)) {
         return Err(Error::new(ErrorKind::InvalidInput, "it is not a regular file (a device, fifo or socket)"));
     }
     let mut bytes = Vec::new();

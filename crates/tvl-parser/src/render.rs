@@ -136,7 +136,8 @@ pub fn human(diag: &Diagnostic, file: &str, source: &str, style: Style) -> Strin
 /// text is made of; and the bidirectional overrides and isolates, which
 /// reorder what is shown.
 fn is_hazard(c: char) -> bool {
-    (c.is_control() && !matches!(c, '\t' | '\n' | '\r')) || matches!(c, '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}')
+    (c.is_control() && !matches!(c, '\t' | '\n' | '\r'))
+        || matches!(c, '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}')
 }
 
 /// `s` with every character that could steer a terminal (and a carriage

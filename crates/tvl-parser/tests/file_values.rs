@@ -151,7 +151,11 @@ fn a_data_file_outside_the_folder_is_refused_unless_allowed() {
         let got = messages(name, &model, &[]);
         assert_eq!(got, [format!("cannot read `{name}`: {why}")], "{name}");
         // Allowed: read as any file inside.
-        assert_eq!(messages(name, &model, std::slice::from_ref(&data)).len(), usize::from(name.contains("missing")), "{name}");
+        assert_eq!(
+            messages(name, &model, std::slice::from_ref(&data)).len(),
+            usize::from(name.contains("missing")),
+            "{name}"
+        );
     }
     // Inside, through `..` that stays inside, is read.
     assert!(messages("sub/../sub/t.csv", &model, &[]).is_empty());
@@ -173,7 +177,11 @@ fn a_data_file_is_not_echoed_and_cannot_write_escape_sequences() {
     .unwrap();
     let got = messages("t.csv", &dir, &[]);
     assert_eq!(got.len(), 3, "{got:#?}");
-    assert!(got[0].starts_with("`t.csv` line 3: expected `band,value`, found `\\u{1b}[2J\\u{1b}]0;owned\\u{7},1`"), "{}", got[0]);
+    assert!(
+        got[0].starts_with("`t.csv` line 3: expected `band,value`, found `\\u{1b}[2J\\u{1b}]0;owned\\u{7},1`"),
+        "{}",
+        got[0]
+    );
     for m in &got {
         assert!(!m.chars().any(|c| c.is_control()), "{m:?}");
         assert!(m.len() < 200, "a data file echoed at length: {} bytes", m.len());

@@ -1064,9 +1064,10 @@ const MAX_FIELD: usize = 40;
 /// to the terminal through a diagnostic.
 fn short_text(s: &str) -> String {
     let cut: String = s.chars().take(40).collect();
-    let mut shown: String = cut.chars().flat_map(|c| {
-        if c.is_control() { c.escape_unicode().collect::<Vec<_>>() } else { vec![c] }
-    }).collect();
+    let mut shown: String = cut
+        .chars()
+        .flat_map(|c| if c.is_control() { c.escape_unicode().collect::<Vec<_>>() } else { vec![c] })
+        .collect();
     if s.chars().count() > 40 {
         shown.push('…');
     }
@@ -1090,7 +1091,8 @@ fn data_path(
     // names the file's own folder (a model that moves keeps its data).
     let absolute = p.is_absolute() || p.has_root();
     let inside = |c: &Path| {
-        (!absolute).then_some(dir)
+        (!absolute)
+            .then_some(dir)
             .into_iter()
             .chain(allowed.iter().map(|a| a.as_path()))
             .filter_map(|d| std::fs::canonicalize(d).ok())
