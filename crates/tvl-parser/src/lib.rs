@@ -17,7 +17,7 @@ pub mod render;
 pub mod syntax;
 pub mod units;
 
-pub use check::{check, check_in, Checked, PluginHost, Plugins, MAX_GRID_POINTS};
+pub use check::{check, check_in, check_with, Checked, PluginHost, Plugins, MAX_GRID_POINTS};
 pub use diagnostic::{Code, Diagnostic, Severity, Span};
 pub use registry::Registry;
 
@@ -35,8 +35,20 @@ pub fn check_bytes_in(
     plugins: Plugins<'_>,
     dir: Option<&std::path::Path>,
 ) -> (String, Checked) {
+    check_bytes_with(bytes, registry, plugins, dir, &[])
+}
+
+/// [`check_bytes_in`] that may also read `file="…"` values from the folders
+/// `allowed` (see [`check_with`]).
+pub fn check_bytes_with(
+    bytes: &[u8],
+    registry: &Registry,
+    plugins: Plugins<'_>,
+    dir: Option<&std::path::Path>,
+    allowed: &[std::path::PathBuf],
+) -> (String, Checked) {
     match std::str::from_utf8(bytes) {
-        Ok(s) => (s.to_string(), check_in(s, registry, plugins, dir)),
+        Ok(s) => (s.to_string(), check_with(s, registry, plugins, dir, allowed)),
         Err(e) => {
             let at = e.valid_up_to();
             let text = String::from_utf8_lossy(bytes).into_owned();
@@ -68,6 +80,11 @@ pub fn check_bytes_in(
 /// line), and a file longer than `max` are errors whose text says which.
 pub fn read_limited(path: &std::path::Path, max: u64, fifo_ok: bool) -> std::io::Result<Vec<u8>> {
     use std::io::{Error, ErrorKind, Read};
+    #[cfg(unix)]
+    let is_fifo = |m: &std::fs::Metadata| std::os::unix::fs::FileTypeExt::is_fifo(&m.file_type());
+    // Windows has no fifo a path names as a file.
+    #[cfg(not(unix))]
+    let is_fifo = |_: &std::fs::Metadata| false;
     let meta = std::fs::metadata(path)?;
     if meta.is_dir() {
         return Err(Error::new(ErrorKind::InvalidInput, "it is a directory"));
@@ -81,17 +98,4 @@ pub fn read_limited(path: &std::path::Path, max: u64, fifo_ok: bool) -> std::io:
         return Err(Error::new(ErrorKind::FileTooLarge, format!("it is larger than {} MB", max >> 20)));
     }
     Ok(bytes)
-}
-
-#[cfg(unix)]
-fn is_fifo(meta: &std::fs::Metadata) -> bool {
-    use std::os::unix::fs::FileTypeExt;
-    meta.file_type().is_fifo()
-}
-
-/// Windows has no named pipes in the file system that a shell's `<(…)` would
-/// hand over, so only regular files are read there.
-#[cfg(not(unix))]
-fn is_fifo(_meta: &std::fs::Metadata) -> bool {
-    false
 }
