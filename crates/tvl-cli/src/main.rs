@@ -3,6 +3,7 @@
 //! `tvl-solver`; this crate reads files, renders diagnostics and writes outputs.
 
 mod check;
+mod cost;
 mod damping;
 mod files;
 mod fmt;

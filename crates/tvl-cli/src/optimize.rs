@@ -276,10 +276,8 @@ fn evaluate(src: &Source, model: &Model, ti: usize, idx: &[usize]) -> Result<Des
     let solved = if full { tvl_solver::solve_model(&one) } else { tvl_solver::solve_model_bands(&one, options) };
     let sol = match solved {
         Ok(s) => s,
-        Err(e) => {
-            let span = e.source().map(|id| checked.span_of(id)).unwrap_or_default();
-            return Err((text, vec![Diagnostic::new(Code::Singular, span, e.to_string())]));
-        }
+        // The one mapping of solve errors to diagnostics that `tvl solve` uses.
+        Err(e) => return Err((text, vec![crate::solve::solve_error_diagnostic(&checked, &e)])),
     };
     let report = tvl_solver::levels::assess_model(&one, &sol).expect("the model has a limit");
     let a = &report.tracks[0];
@@ -300,26 +298,35 @@ fn evaluate(src: &Source, model: &Model, ti: usize, idx: &[usize]) -> Result<Des
     })
 }
 
-/// The cheapest design that meets the limit (the quieter on a tie).
+/// The cheapest design that meets the limit: costs compared to the cent
+/// ([`crate::cost::key`]), so on a tie the quieter, and on a tie of both the
+/// first in the search order.
 pub fn cheapest(designs: &[Design]) -> Option<usize> {
-    (0..designs.len()).filter(|&i| designs[i].pass && designs[i].cost_per_m.is_some()).min_by(|&a, &b| {
-        let (x, y) = (&designs[a], &designs[b]);
-        x.cost_per_m.unwrap_or(0.0).total_cmp(&y.cost_per_m.unwrap_or(0.0)).then(x.total_dba.total_cmp(&y.total_dba))
-    })
+    (0..designs.len())
+        .filter(|&i| designs[i].pass && designs[i].cost_per_m.is_some())
+        .min_by(|&a, &b| rank(&designs[a], &designs[b]))
 }
 
-/// The designs no other design beats in both cost and level, cheapest first.
+/// Cost to the cent, then room level; designs without a cost are never ranked.
+fn rank(x: &Design, y: &Design) -> std::cmp::Ordering {
+    let cost = |d: &Design| d.cost_per_m.unwrap_or(f64::INFINITY);
+    crate::cost::cmp(cost(x), cost(y)).then(x.total_dba.total_cmp(&y.total_dba))
+}
+
+/// The designs no other design beats (cheaper, or as cheap to the cent and
+/// quieter), cheapest first: along the front the cost rises and the level
+/// falls strictly, so a design dominated at equal cost is not on it.
 pub fn pareto(designs: &[Design]) -> Vec<usize> {
     let mut order: Vec<usize> = (0..designs.len()).filter(|&i| designs[i].cost_per_m.is_some()).collect();
-    order.sort_by(|&a, &b| {
-        let (x, y) = (&designs[a], &designs[b]);
-        x.cost_per_m.unwrap_or(0.0).total_cmp(&y.cost_per_m.unwrap_or(0.0)).then(x.total_dba.total_cmp(&y.total_dba))
-    });
-    let mut front = Vec::new();
+    order.sort_by(|&a, &b| rank(&designs[a], &designs[b]));
+    let mut front: Vec<usize> = Vec::new();
     let mut best = f64::INFINITY;
     for i in order {
-        if designs[i].total_dba < best {
-            best = designs[i].total_dba;
+        let d = &designs[i];
+        // A NaN level is beaten by nothing and beats nothing: not on the front.
+        // Of a cost tie only the first, the quietest, can pass this test.
+        if d.total_dba < best {
+            best = d.total_dba;
             front.push(i);
         }
     }
@@ -360,9 +367,9 @@ fn write_table(
             let d = &designs[i];
             writeln!(
                 w,
-                "cheapest design that meets the limit: {}\n  cost {:.0} per m, {:.1} dB(A), margin {:+.1} dB",
+                "cheapest design that meets the limit: {}\n  cost {} per m, {:.1} dB(A), margin {:+.1} dB",
                 describe(d),
-                d.cost_per_m.unwrap_or(0.0),
+                d.cost_per_m.map_or_else(String::new, crate::cost::display),
                 d.total_dba,
                 d.margin_db
             )?;
@@ -376,8 +383,8 @@ fn write_table(
         let d = &designs[i];
         writeln!(
             w,
-            "  {:>10.0}  {:>8.1}  {:>5}  {}",
-            d.cost_per_m.unwrap_or(0.0),
+            "  {:>10}  {:>8.1}  {:>5}  {}",
+            d.cost_per_m.map_or_else(String::new, crate::cost::display),
             d.total_dba,
             if d.pass { "PASS" } else { "FAIL" },
             describe(d)
@@ -416,7 +423,12 @@ fn svg(designs: &[Design], front: &[usize], limit: f64) -> String {
     );
     for k in 0..=4 {
         let (x, y) = (x0 + (x1 - x0) * k as f64 / 4.0, y0 + (y1 - y0) * k as f64 / 4.0);
-        s += &format!("<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{x:.0}</text>\n", sx(x), h - m + 18.0);
+        s += &format!(
+            "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>\n",
+            sx(x),
+            h - m + 18.0,
+            crate::cost::display(x)
+        );
         s += &format!("<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{y:.1}</text>\n", m - 6.0, sy(y) + 4.0);
     }
     s += &format!("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">cost per metre of track</text>\n", w / 2.0, h - 16.0);

@@ -232,7 +232,20 @@ fn warn_non_finite(src: &Source, sol: &tvl_solver::ModelSolution) {
 
 /// A solve error as a diagnostic on the statement it names.
 pub fn solve_diagnostic(src: &Source, e: &SolveError) -> Diagnostic {
-    let span = e.source().map(|id| src.checked.span_of(id)).unwrap_or_default();
+    solve_error_diagnostic(&src.checked, e)
+}
+
+/// A solve error as a diagnostic on the statement it names, in the checked
+/// file `checked` (the file itself, or one design of `tvl optimize`): the one
+/// mapping of [`SolveError`] to codes and messages.
+pub fn solve_error_diagnostic(checked: &tvl_parser::Checked, e: &SolveError) -> Diagnostic {
+    let span = e.source().map(|id| checked.span_of(id)).unwrap_or_default();
+    // The component a source names, as the user wrote it. Source ids are
+    // unique in a file, so this also finds it when the track's name carries a
+    // sweep point.
+    let component = |id: tvl_parser::ir::SourceId| {
+        checked.model.iter().flat_map(|m| &m.tracks).flat_map(|t| &t.components).find(|c| c.source == id)
+    };
     match e {
         SolveError::Singular { track, frequency_hz, .. } => Diagnostic::new(
             Code::Singular,
@@ -241,31 +254,59 @@ pub fn solve_diagnostic(src: &Source, e: &SolveError) -> Diagnostic {
         )
         .with_label("singular here")
         .with_help("an undamped resonance falls exactly on a grid frequency: add damping (`damp=…`) or move the grid"),
-        SolveError::Overflow { track, frequency_hz, .. } => Diagnostic::new(
-            Code::Singular,
-            span,
-            format!(
-                "the response of track `{track}` at {} Hz is beyond the range of floating-point numbers",
-                fmt_hz(*frequency_hz)
+        SolveError::IllConditioned { track, frequency_hz, source, ratio } => {
+            let what = component(*source).map_or_else(String::new, |c| format!(": `{}` is the stiffest part", c.name));
+            Diagnostic::new(
+                Code::Singular,
+                span,
+                format!(
+                    "the dynamic stiffness of track `{track}` cannot be solved at {} Hz: its stiffnesses differ by a \
+                     factor of {ratio:.1e}, beyond the precision of 64-bit numbers",
+                    fmt_hz(*frequency_hz)
+                ),
+            )
+            .with_label(format!("ill-conditioned{what}"))
+            .with_help(
+                "this is no resonance but rounding: a thickness, modulus, density or stiffness in this track is \
+                 out of all proportion to the others: check the values and their units",
+            )
+        }
+        SolveError::Overflow { track, frequency_hz, source } => match component(*source) {
+            // A damped component whose own stiffness left the floating-point range.
+            Some(c) => Diagnostic::new(
+                Code::Overflow,
+                span,
+                format!(
+                    "the dynamic stiffness of `{}` in track `{track}` at {} Hz is beyond the range of \
+                     floating-point numbers",
+                    c.name,
+                    fmt_hz(*frequency_hz)
+                ),
+            )
+            .with_label("overflows here")
+            .with_help(format!(
+                "`{}` is damped, so this is no resonance: one of its values (a density, mass, modulus or size \
+                 near 1e308, or a thickness near 1e-308) is out of range: check the values and their units",
+                c.name
+            )),
+            None => Diagnostic::new(
+                Code::Overflow,
+                span,
+                format!(
+                    "the response of track `{track}` at {} Hz is beyond the range of floating-point numbers",
+                    fmt_hz(*frequency_hz)
+                ),
+            )
+            .with_label("overflows here")
+            .with_help(
+                "a load, mass, modulus or size in this track is near 1e308 (or a thickness near 1e-308): \
+                 check the values and their units",
             ),
-        )
-        .with_label("overflows here")
-        .with_help(
-            "a load, mass, modulus or size in this track is near 1e308 (or a thickness near 1e-308): \
-             check the values and their units",
-        ),
-        SolveError::Plugin { track, plugin, kind, component, frequency_hz, message } => {
-            // Name the component as the user wrote it, and drop the solver's
-            // "the plugin reported:" when the host's text already says "the plugin …".
-            let name = src
-                .checked
-                .model
-                .iter()
-                .flat_map(|m| &m.tracks)
-                .filter(|t| t.name == *track)
-                .flat_map(|t| &t.components)
-                .find(|c| c.source == *component)
-                .map_or_else(|| "?".to_owned(), |c| c.name.clone());
+        },
+        SolveError::Plugin { track, plugin, kind, component: id, frequency_hz, message } => {
+            // Drop the solver's "the plugin reported:" when the host's text
+            // already says "the plugin …".
+            let name = component(*id).map_or("?", |c| c.name.as_str());
             let message = message.strip_prefix("the plugin reported: ").unwrap_or(message);
             Diagnostic::new(
                 Code::Plugin,
@@ -300,7 +341,8 @@ fn write_table(w: &mut dyn Write, src: &Source, model: &Model, sol: &ModelSoluti
     writeln!(w, "{}", src.name)?;
     for (ti, (t, track)) in sol.tracks.iter().zip(&model.tracks).enumerate() {
         let g = &track.grid;
-        let cost = model.track_cost(ti).map(|c| format!(", cost {c:.0} per m")).unwrap_or_default();
+        let cost =
+            model.track_cost(ti).map(|c| format!(", cost {} per m", crate::cost::display(c))).unwrap_or_default();
         writeln!(w)?;
         writeln!(
             w,
@@ -429,7 +471,8 @@ fn write_limit_table(
             Some(x) => format!(" (under its {} at {})", x.kind, x.component),
             None => String::new(),
         };
-        let cost = model.track_cost(a.track).map(|c| format!(", cost {c:.0} per m")).unwrap_or_default();
+        let cost =
+            model.track_cost(a.track).map(|c| format!(", cost {} per m", crate::cost::display(c))).unwrap_or_default();
         writeln!(
             w,
             "track {}{under} — {:.1} dB(A): {}, margin {:+.1} dB{cost}",
@@ -464,21 +507,23 @@ fn write_limit_table(
     if let Some((a, c)) = cheapest_passing(model, l) {
         writeln!(
             w,
-            "cheapest track that meets the limit: {} (cost {c:.0} per m, {:.1} dB(A))",
-            sol.tracks[a.track].name, a.levels.total_dba
+            "cheapest track that meets the limit: {} (cost {} per m, {:.1} dB(A))",
+            sol.tracks[a.track].name,
+            crate::cost::display(c),
+            a.levels.total_dba
         )?;
     }
     Ok(())
 }
 
-/// Among the tracks that meet the limit and have a cost, the cheapest (the
-/// quieter one on a tie).
+/// Among the tracks that meet the limit and have a cost, the cheapest (costs
+/// compared to the cent, so the quieter one on a tie).
 fn cheapest_passing<'a>(model: &Model, l: &'a LimitReport) -> Option<(&'a tvl_solver::levels::Assessment, f64)> {
     l.tracks
         .iter()
         .filter(|a| a.pass)
         .filter_map(|a| Some((a, model.track_cost(a.track)?)))
-        .min_by(|x, y| x.1.total_cmp(&y.1).then(x.0.levels.total_dba.total_cmp(&y.0.levels.total_dba)))
+        .min_by(|x, y| crate::cost::cmp(x.1, y.1).then(x.0.levels.total_dba.total_cmp(&y.0.levels.total_dba)))
 }
 
 fn write_limit_csv(w: &mut dyn Write, sol: &ModelSolution, l: &LimitReport) -> io::Result<()> {

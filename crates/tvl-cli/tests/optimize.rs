@@ -155,3 +155,152 @@ fn too_much_work_is_refused_before_it_starts() {
     assert!(err.contains("9600 designs") && err.contains("more than 2e10 (minutes of work)"), "{err}");
     assert!(start.elapsed() < std::time::Duration::from_secs(10), "refused only after {:?}", start.elapsed());
 }
+
+// ------------------------------------------------------------ ties in cost
+
+/// Four designs (mat A or B, rockfill or LECA), priced per metre so that two
+/// of them cost the same in money, 12.13, through different floating-point
+/// sums: 0.1 + 2.03 + 10 is 12.129999999999999 and 0.1 + 0.72 + 11.31 is
+/// 12.13. The one whose sum rounds lower is the louder: compared exactly, it
+/// would be taken for the cheaper.
+const TIE_HEAD: &str = "tvl 1
+frequency 10Hz..500Hz step=1Hz
+bands third-octave 20Hz..315Hz
+transfer building method=empirical 20Hz=-38.1dB 25Hz=-38.1dB 31.5Hz=-38.2dB 40Hz=-38.2dB 50Hz=-38.3dB \\
+  63Hz=-38.4dB 80Hz=-38.5dB 100Hz=-38.6dB 125Hz=-38.8dB 160Hz=-39.0dB 200Hz=-39.3dB 250Hz=-39.6dB 315Hz=-40.1dB
+limit 27dBA transfer=building
+";
+const TIE_TOP: &str = "  mass_spring wagon mass=22500kg f0=3Hz damp=10%
+  mass_spring axle mass=1200kg k=500MN/m damp=10%
+  mass sleeper mass=300kg
+  spread angle=26.6deg length=2.6m width=0.3m
+  layer ballast thickness=0.6m rho=2100kg/m3 E=200MPa damp=15%
+";
+const TIE_BOTTOM: &str = "  layer levelling thickness=0.1m rho=2000kg/m3 E=150MPa damp=15%
+  rock floor rho=2700kg/m3 cp=5000m/s
+  load axle 1kN
+  spectrum axle 20Hz=6kN 25Hz=5.6kN 31.5Hz=5.2kN 40Hz=4.8kN 50Hz=4.4kN 63Hz=4kN 80Hz=3.7kN \\
+    100Hz=3.4kN 125Hz=3.1kN 160Hz=2.8kN 200Hz=2.5kN 250Hz=2.2kN 315Hz=2kN
+  cost ballast per_m=0.1
+";
+/// (statement, price per metre as written) of each alternative.
+const TIE_MATS: [(&str, &str); 2] =
+    [("mat mat thickness=85mm s=24MN/m3 damp=15%", "10"), ("mat mat thickness=50mm s=10MN/m3 damp=12%", "11.31")];
+const TIE_FILLS: [(&str, &str); 2] = [
+    ("layer fill thickness=1.2m rho=1900kg/m3 E=100MPa damp=15%", "0.72"),
+    ("layer fill thickness=1.2m rho=400kg/m3 E=20MPa damp=10%", "2.03"),
+];
+
+/// Every number that follows `key` in a JSON text, parsed exactly.
+fn exact_numbers(text: &str, key: &str) -> Vec<f64> {
+    text.split(key)
+        .skip(1)
+        .filter_map(|rest| {
+            let end = rest.find(|c: char| !(c.is_ascii_digit() || "+-.eE".contains(c))).unwrap_or(rest.len());
+            rest[..end].parse().ok()
+        })
+        .collect()
+}
+
+/// A price as written, in whole cents, without floating point.
+fn cents(price: &str) -> i64 {
+    let (whole, frac) = price.split_once('.').unwrap_or((price, ""));
+    let frac = format!("{frac:0<2}");
+    whole.parse::<i64>().unwrap() * 100 + frac[..2].parse::<i64>().unwrap()
+}
+
+#[test]
+fn a_cost_tie_made_by_floating_point_sums_goes_to_the_quieter_design() {
+    // The exhaustive evaluation: every design its own track, written by hand,
+    // solved by `tvl solve`; its cost added up here in cents.
+    let mut hand = TIE_HEAD.to_string();
+    let mut cost_cents = Vec::new();
+    for m in TIE_MATS {
+        for f in TIE_FILLS {
+            hand += &format!(
+                "track d{} {{\n{TIE_TOP}  {}\n  {}\n{TIE_BOTTOM}  cost fill per_m={}\n  cost mat per_m={}\n}}\n",
+                cost_cents.len(),
+                m.0,
+                f.0,
+                f.1,
+                m.1
+            );
+            cost_cents.push(cents("0.1") + cents(f.1) + cents(m.1));
+        }
+    }
+    let path = tmp("tie-by-hand.tvl");
+    std::fs::write(&path, &hand).unwrap();
+    let out = tvl().args(["solve", "--format", "json"]).arg(&path).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let solved: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let tracks = solved["limit"]["tracks"].as_array().unwrap();
+    let level: Vec<f64> = tracks.iter().map(|a| a["total_dba"].as_f64().unwrap()).collect();
+    // Read from the text: serde_json's default float parsing may round the
+    // last bit, which is the point here.
+    let float_cost = exact_numbers(&String::from_utf8_lossy(&out.stdout), "\"cost_per_m\":");
+    assert_eq!(float_cost.len(), 4);
+    let best = (0..4)
+        .filter(|&k| level[k] <= 27.0)
+        .min_by(|&a, &b| cost_cents[a].cmp(&cost_cents[b]).then(level[a].total_cmp(&level[b])))
+        .expect("a design passes");
+
+    // The designed case: the optimum ties in money with a louder passing
+    // design whose floating-point cost is the lower.
+    let rival = (0..4).find(|&k| k != best && level[k] <= 27.0 && cost_cents[k] == cost_cents[best]);
+    let rival = rival.expect("a tie in cost");
+    assert_eq!(cost_cents[best], 1213);
+    assert!(float_cost[rival] < float_cost[best] && level[rival] > level[best], "{float_cost:?} {level:?}");
+    // `tvl solve` names the same track as the cheapest that meets the limit.
+    assert_eq!(solved["limit"]["cheapest_passing"], format!("d{best}"));
+
+    // The same four designs as `choose` lines.
+    let track = format!(
+        "track t {{\n{TIE_TOP}  {}\n  {}\n{TIE_BOTTOM}  cost fill per_m={}\n  cost mat per_m={}\n\
+         choose mat as {} cost per_m={}\n  choose fill as {} cost per_m={}\n}}\n",
+        TIE_MATS[0].0,
+        TIE_FILLS[0].0,
+        TIE_FILLS[0].1,
+        TIE_MATS[0].1,
+        TIE_MATS[1].0.replacen("mat mat", "mat", 1),
+        TIE_MATS[1].1,
+        TIE_FILLS[1].0.replacen("layer fill", "layer", 1),
+        TIE_FILLS[1].1
+    );
+    let path = tmp("tie.tvl");
+    std::fs::write(&path, format!("{TIE_HEAD}{track}")).unwrap();
+    let out = tvl().args(["optimize", "--format", "json"]).arg(&path).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let j: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let all = j["all"].as_array().unwrap();
+    assert_eq!(all.len(), 4);
+    for (k, d) in all.iter().enumerate() {
+        // The first `choose` (mat) varies slowest, as the hand-written order.
+        assert!((d["total_dba"].as_f64().unwrap() - level[k]).abs() < 1e-9, "design {k}");
+    }
+    assert_eq!(j["cheapest"]["choices"], all[best]["choices"]);
+
+    // The Pareto front: cost rising and level falling strictly, in cents; the
+    // louder design of the tie is dominated at equal cost and is not on it;
+    // every design is on it or dominated by a design on it.
+    let key = |d: &Value| (d["cost_per_m"].as_f64().unwrap() * 100.0).round() as i64;
+    let front = j["pareto"].as_array().unwrap();
+    for w in front.windows(2) {
+        assert!(key(&w[1]) > key(&w[0]), "{front:?}");
+        assert!(w[1]["total_dba"].as_f64() < w[0]["total_dba"].as_f64(), "{front:?}");
+    }
+    assert!(!front.contains(&all[rival]), "{front:?}");
+    for d in all {
+        let on = front.contains(d);
+        let dominated = all.iter().any(|e| {
+            let (ce, cd) = (key(e), key(d));
+            let (le, ld) = (e["total_dba"].as_f64().unwrap(), d["total_dba"].as_f64().unwrap());
+            (ce <= cd && le < ld) || (ce < cd && le <= ld)
+        });
+        assert_eq!(on, !dominated, "{d}");
+    }
+
+    // The table prints the cents of costs below 100.
+    let out = tvl().arg("optimize").arg(&path).output().unwrap();
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(table.contains("cost 12.13 per m"), "{table}");
+}

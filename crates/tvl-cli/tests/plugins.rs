@@ -832,3 +832,52 @@ fn a_missing_plugin_or_a_folder_is_named_as_such() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+// ------------------------------ plugin failures in designs and sweep points
+
+/// `pspring` that refuses a stiffness above 1 GN/m.
+const CAPPED: &str = r#"
+static int32_t capped(const void *ud, const double *v, size_t n, double omega, double area,
+                      double depth, double out[8], char *msg, size_t len) {
+    if (n == 2 && v[0] > 1e9) {
+        snprintf(msg, len, "k must not exceed 1 GN/m here");
+        return TVL_STATUS_INVALID_PARAMETERS;
+    }
+    return pspring(ud, v, n, omega, area, depth, out, msg, len);
+}
+static const TvlKind KINDS[] = {KIND("capped", capped)};
+PLUGIN(KINDS)
+"#;
+
+/// A plugin that fails inside `tvl optimize` is reported as what it is — a
+/// `tvl::plugin` naming the plugin, the kind and the component, through the
+/// same mapping as `tvl solve` — not as a singular system; and a failure at a
+/// sweep point names the component too (it once said `component ?`).
+#[test]
+fn a_plugin_failure_in_a_design_or_at_a_sweep_point_names_the_component() {
+    let dir = scratch("capped_in_designs");
+    let lib = c_plugin(&dir, "capped", CAPPED);
+    let levels = "frequency 10Hz..100Hz step=1Hz\nbands third-octave 20Hz..80Hz\n\
+                  transfer building method=empirical 20Hz=-38dB 25Hz=-38dB 31.5Hz=-38dB 40Hz=-38dB 50Hz=-38dB \
+                  63Hz=-38dB 80Hz=-38dB\nlimit 32dBA transfer=building\n";
+    let track = pad_track("t", "capped pad k=500MN/m")
+        .replace("  load axle 1kN\n", "  load axle 1kN\n  choose pad.k 500MN/m 5GN/m\n");
+    let file = write(&dir, "opt.tvl", &format!("{}{levels}{track}", plugin_line(&lib)));
+    let o = tvl(&["optimize", s(&file)]);
+    let err = stderr(&o);
+    assert_eq!(code(&o), 1, "{err}");
+    assert!(!err.contains("tvl::singular"), "{err}");
+    for n in ["tvl::plugin", "plugin `cplugin`", "kind `capped`", "component `pad`", "at 10 Hz", "k must not exceed"] {
+        assert!(err.contains(n), "`{n}` not in:\n{err}");
+    }
+
+    let track = pad_track("t", "capped pad k=500MN/m")
+        .replace("  load axle 1kN\n", "  load axle 1kN\n  sweep pad.k 500MN/m..5GN/m steps=2\n");
+    let file = write(&dir, "sweep.tvl", &format!("{}{track}", plugin_line(&lib)));
+    let o = tvl(&["solve", s(&file)]);
+    let err = stderr(&o);
+    assert_eq!(code(&o), 1, "{err}");
+    for n in ["tvl::plugin", "kind `capped`", "component `pad`", "at the sweep point", "at 10 Hz"] {
+        assert!(err.contains(n), "`{n}` not in:\n{err}");
+    }
+}

@@ -195,3 +195,47 @@ fn flags_that_do_not_apply_are_named() {
     let out = tvl().args(["solve", "--format", "csv", "--quantity", "vel"]).arg(&path).output().unwrap();
     assert!(out.status.success() && out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+/// A damped component cannot be at a resonance of its own: when its values
+/// are absurd (a mat of 1e300 kg/m3, a layer of 1e20 GPa) the solve says what
+/// happened — an overflow of that component, or an ill-conditioned system
+/// naming the stiffest part — never "an undamped resonance".
+#[test]
+fn absurd_values_of_damped_components_are_not_called_undamped_resonances() {
+    let dir = std::env::temp_dir().join(format!("tvl-absurd-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let table1 =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/table1.tvl")).unwrap();
+    let cases = [
+        (
+            "rho=10kg/m3   s=20MN/m3",
+            "rho=1e300kg/m3   s=20MN/m3",
+            &[
+                "tvl::overflow",
+                "the dynamic stiffness of `mat` in track `with_mat`",
+                "`mat` is damped, so this is no resonance",
+            ][..],
+        ),
+        (
+            "thickness=0.3m rho=2100kg/m3 E=200MPa",
+            "thickness=0.3m rho=2100kg/m3 E=1e20GPa",
+            &["cannot be solved", "beyond the precision of 64-bit numbers", "`ballast_upper` is the stiffest part"][..],
+        ),
+    ];
+    for (i, (from, to, needles)) in cases.iter().enumerate() {
+        assert!(table1.contains(from), "the example changed");
+        let f = dir.join(format!("absurd{i}.tvl"));
+        std::fs::write(&f, table1.replacen(from, to, 1)).unwrap();
+        let out = tvl().arg("check").arg(&f).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let out = tvl().arg("solve").arg(&f).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(out.stdout.is_empty());
+        assert!(!err.contains("undamped resonance"), "{err}");
+        for n in *needles {
+            assert!(err.contains(n), "`{n}` not in:\n{err}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -60,16 +60,21 @@ pub enum Code {
     Frequency,
     Plugin,
     Singular,
+    /// A solve left the floating-point range: a response, or the dynamic
+    /// stiffness of a damped component (so no resonance), beyond about 1.8e308.
+    Overflow,
     /// `damp` above 0.5.
     WarnHighDamping,
     /// A `layer` with `rho` below 1 kg/m³ (the paper's "nearly massless ballast").
     WarnNearlyMassless,
     /// A plugin component that was not checked because plugins were not loaded.
     WarnPluginNotLoaded,
+    /// A `choose` that lists one value (or one alternative) twice.
+    WarnDuplicateChoice,
 }
 
 impl Code {
-    pub const ALL: [Code; 18] = [
+    pub const ALL: [Code; 20] = [
         Code::Syntax,
         Code::Unit,
         Code::Dimension,
@@ -85,9 +90,11 @@ impl Code {
         Code::Frequency,
         Code::Plugin,
         Code::Singular,
+        Code::Overflow,
         Code::WarnHighDamping,
         Code::WarnNearlyMassless,
         Code::WarnPluginNotLoaded,
+        Code::WarnDuplicateChoice,
     ];
 
     pub fn as_str(&self) -> &'static str {
@@ -107,9 +114,11 @@ impl Code {
             Code::Frequency => "tvl::frequency",
             Code::Plugin => "tvl::plugin",
             Code::Singular => "tvl::singular",
+            Code::Overflow => "tvl::overflow",
             Code::WarnHighDamping => "tvl::warning::high_damping",
             Code::WarnNearlyMassless => "tvl::warning::nearly_massless",
             Code::WarnPluginNotLoaded => "tvl::warning::plugin_not_loaded",
+            Code::WarnDuplicateChoice => "tvl::warning::duplicate_choice",
         }
     }
 

@@ -365,6 +365,18 @@ impl Element {
         })
     }
 
+    /// Whether the element dissipates (a non-zero loss factor), so that its
+    /// stiffness is finite at every real frequency. A plugin kind says nothing
+    /// of its damping: false.
+    pub fn is_damped(&self) -> bool {
+        match self {
+            Element::Spring { k } | Element::MassSpring { k, .. } => k.im != 0.0,
+            Element::Mat { ki, .. } => ki.im != 0.0,
+            Element::Layer { rod, .. } | Element::Frustum { rod, .. } => rod.e_over_h.im != 0.0,
+            Element::External(_) => false,
+        }
+    }
+
     /// For the kinds whose stiffness is K0 + ω²·diag(M): `(K0, [M1, M2])`.
     /// The solver folds these into frequency-independent arrays.
     pub fn polynomial(&self) -> Option<(DynamicStiffness, [f64; 2])> {

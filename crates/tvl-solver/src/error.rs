@@ -1,6 +1,6 @@
 //! The errors a solve can end in. Each names its track and, where one exists, the
 //! [`SourceId`] of the statement to point at; the front end turns those into
-//! diagnostics (`tvl::singular`, `tvl::plugin`, `tvl::structure`, `tvl::frequency`).
+//! diagnostics (`tvl::singular`, `tvl::overflow`, `tvl::plugin`, `tvl::structure`, `tvl::frequency`).
 
 use std::fmt;
 
@@ -14,9 +14,15 @@ pub enum SolveError {
     /// exactly at one of its own resonances). `source` is the component whose
     /// stiffness became non-finite when one can be named, else the track.
     Singular { track: String, frequency_hz: f64, source: SourceId },
-    /// The system solved, but the response is beyond the floating-point range
-    /// (a load, mass, modulus or size near 1e308 or 1e−308 in the model).
+    /// Beyond the floating-point range: the system solved but the response
+    /// overflowed (`source` the track), or the dynamic stiffness of a damped
+    /// component is not finite (`source` that component: a damped element has
+    /// no resonance, so one of its values is near 1e308 or 1e−308).
     Overflow { track: String, frequency_hz: f64, source: SourceId },
+    /// A zero pivot in a system whose stiffnesses differ by more than
+    /// [`crate::plan::ILL_CONDITIONED`] (`ratio`): rounding, not a resonance.
+    /// `source` is the stiffest component.
+    IllConditioned { track: String, frequency_hz: f64, source: SourceId, ratio: f64 },
     /// A plugin kind failed: it returned an error, a non-finite value, or a
     /// non-symmetric matrix.
     Plugin { track: String, plugin: String, kind: String, component: SourceId, frequency_hz: f64, message: String },
@@ -56,6 +62,9 @@ impl SolveError {
             SolveError::Overflow { track, frequency_hz, source } => {
                 SolveError::Overflow { track: label(track), frequency_hz, source: place(source) }
             }
+            SolveError::IllConditioned { track, frequency_hz, source, ratio } => {
+                SolveError::IllConditioned { track: label(track), frequency_hz, source: place(source), ratio }
+            }
             SolveError::Plugin { track, plugin, kind, component, frequency_hz, message } => {
                 SolveError::Plugin { track: label(track), plugin, kind, component, frequency_hz, message }
             }
@@ -69,6 +78,7 @@ impl SolveError {
         match self {
             SolveError::Singular { source, .. }
             | SolveError::Overflow { source, .. }
+            | SolveError::IllConditioned { source, .. }
             | SolveError::NoFootprint { source, .. }
             | SolveError::EmptyBand { source, .. }
             | SolveError::GridMismatch { source, .. } => Some(*source),
@@ -82,6 +92,7 @@ impl SolveError {
         match self {
             SolveError::Singular { track, .. }
             | SolveError::Overflow { track, .. }
+            | SolveError::IllConditioned { track, .. }
             | SolveError::Plugin { track, .. }
             | SolveError::NoFootprint { track, .. }
             | SolveError::NeedsSpread { track, .. }
@@ -101,6 +112,11 @@ impl fmt::Display for SolveError {
             SolveError::Overflow { track, frequency_hz, .. } => {
                 write!(f, "track `{track}`: the response at {frequency_hz} Hz is beyond the floating-point range")
             }
+            SolveError::IllConditioned { track, frequency_hz, ratio, .. } => write!(
+                f,
+                "track `{track}`: the dynamic stiffness is numerically singular at {frequency_hz} Hz (its \
+                 stiffnesses differ by a factor of {ratio:.1e})"
+            ),
             SolveError::Plugin { track, plugin, kind, frequency_hz, message, .. } => {
                 write!(f, "track `{track}`: plugin `{plugin}`, kind `{kind}` failed at {frequency_hz} Hz: {message}")
             }

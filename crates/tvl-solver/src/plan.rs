@@ -400,7 +400,7 @@ impl Plan {
     ) -> Result<FrequencyResult<'w>, SolveError> {
         self.assemble_into(omega, hz, work)?;
         let n = self.len();
-        let singular = || SolveError::Singular { track: self.track.clone(), frequency_hz: hz, source: self.source };
+        let singular = || self.zero_pivot(omega, hz);
         let floor = match self.coupling {
             Coupling::Rigid => {
                 let m = n - 1;
@@ -439,7 +439,7 @@ impl Plan {
     pub(crate) fn floor_at_hz(&self, omega: f64, hz: f64, work: &mut Work) -> Result<Floor, SolveError> {
         self.assemble_into(omega, hz, work)?;
         let n = self.len();
-        let singular = || SolveError::Singular { track: self.track.clone(), frequency_hz: hz, source: self.source };
+        let singular = || self.zero_pivot(omega, hz);
         let floor = match self.coupling {
             Coupling::Rigid => {
                 let m = n - 1;
@@ -546,21 +546,64 @@ impl Plan {
         SolveError::Overflow { track: self.track.clone(), frequency_hz: hz, source: self.source }
     }
 
-    /// The singular-system error for a non-finite K: names the first element
-    /// whose stiffness is not finite (an undamped element at its own resonance).
+    /// The error for a non-finite K. An undamped element at its own resonance
+    /// (a `mat` at 2kᵢ = mω², a layer at sin κh = 0) is a singular system
+    /// naming it; a damped element has no such resonance, so a non-finite
+    /// stiffness of one is an overflow of its values, and so is a K whose every
+    /// element is finite (a node mass or a sum beyond the range).
     #[cold]
     fn non_finite(&self, omega: f64, hz: f64) -> SolveError {
-        let source = self
-            .elements
-            .iter()
-            .find(|e| match e.element.stiffness(omega) {
-                Ok(k) => k.iter().flatten().any(|v| !(v.re.is_finite() && v.im.is_finite())),
-                Err(_) => false,
-            })
-            .map_or(self.source, |e| e.source);
-        SolveError::Singular { track: self.track.clone(), frequency_hz: hz, source }
+        let bad = self.elements.iter().find(|e| match e.element.stiffness(omega) {
+            Ok(k) => k.iter().flatten().any(|v| !(v.re.is_finite() && v.im.is_finite())),
+            Err(_) => false,
+        });
+        match bad {
+            Some(e) if !e.element.is_damped() => {
+                SolveError::Singular { track: self.track.clone(), frequency_hz: hz, source: e.source }
+            }
+            Some(e) => SolveError::Overflow { track: self.track.clone(), frequency_hz: hz, source: e.source },
+            None => self.overflow(hz),
+        }
+    }
+
+    /// The error for a zero pivot of a finite K: a singular system, unless the
+    /// stiffnesses of the track differ by more than [`ILL_CONDITIONED`], when
+    /// the zero is rounding (the stiff part swamps the soft one), named at the
+    /// stiffest component.
+    #[cold]
+    fn zero_pivot(&self, omega: f64, hz: f64) -> SolveError {
+        let w2 = omega * omega;
+        // The scale of each part: its largest stiffness entry, a node mass's mω².
+        let elements = self.elements.iter().filter_map(|e| {
+            if matches!(e.element, Element::External(_)) {
+                return None;
+            }
+            let k = e.element.stiffness(omega).ok()?;
+            Some((k.iter().flatten().fold(0.0f64, |m, v| m.max(v.norm())), e.source))
+        });
+        let masses = self.node_mass.iter().map(|m| (m * w2, self.source));
+        let (mut lo, mut hi, mut stiffest) = (f64::INFINITY, 0.0f64, self.source);
+        for (scale, source) in elements.chain(masses) {
+            if scale > 0.0 && scale.is_finite() {
+                lo = lo.min(scale);
+                if scale > hi {
+                    (hi, stiffest) = (scale, source);
+                }
+            }
+        }
+        let ratio = hi / lo;
+        if ratio > ILL_CONDITIONED {
+            return SolveError::IllConditioned { track: self.track.clone(), frequency_hz: hz, source: stiffest, ratio };
+        }
+        SolveError::Singular { track: self.track.clone(), frequency_hz: hz, source: self.source }
     }
 }
+
+/// Above this ratio of the largest to the smallest stiffness of a track, a
+/// zero pivot is taken for rounding, not for a resonance: 64-bit numbers hold
+/// about 16 digits, and beyond 12 of contrast the soft part is lost in the
+/// stiff one's rounding.
+pub const ILL_CONDITIONED: f64 = 1e12;
 
 #[inline]
 fn stamp(diag: &mut [Complex64], off: &mut [Complex64], top: usize, k: &DynamicStiffness) {

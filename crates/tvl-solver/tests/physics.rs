@@ -222,6 +222,52 @@ fn undamped_mat_at_its_internal_resonance_names_the_mat() {
     }
 }
 
+/// A damped mat of an absurd density: its stiffness leaves the floating-point
+/// range. A damped element has no resonance of its own, so that is an
+/// overflow naming the mat, not a singular system with advice to add damping.
+#[test]
+fn a_damped_mat_of_absurd_density_is_an_overflow_naming_it() {
+    let track = TrackBuilder::new("heavy")
+        .spread(0.0, 1.0, 1.0)
+        .add("sleeper", mass_spring(300.0, 5e8, 0.1))
+        .add("mat", mat(0.04, 2e7, 1e300, 0.15))
+        .add("floor", rock(2700.0, 5000.0))
+        .load("sleeper", 1.0)
+        .build();
+    let mat = track.components[1].source;
+    match solve_track(&track) {
+        Err(SolveError::Overflow { source, .. }) => assert_eq!(source, mat),
+        other => panic!("expected an overflow naming the mat, got {other:?}"),
+    }
+}
+
+/// A damped layer a billionth of a nanometre thick: every stiffness is finite,
+/// but the layer's E·A/h is 1e20 times the others and elimination meets an
+/// exact zero by rounding. That is ill-conditioning at the stiffest part, not a
+/// resonance.
+#[test]
+fn a_zero_pivot_from_rounding_is_ill_conditioned_not_singular() {
+    let track = TrackBuilder::new("thin")
+        .grid(Grid::Step { start: 1.0, stop: 50.0, step: 0.01 })
+        .bands(12, 14)
+        .spread(0.0, 1.0, 1.0)
+        .add("wagon", mass_spring(22500.0, 8e6, 0.1))
+        .add("axle", mass_spring(1500.0, 3.95e11, 0.1))
+        .add("film", layer(1e-20, 2100.0, 2e8, 0.15))
+        .add("ballast", layer(0.3, 2100.0, 1.6e8, 0.15))
+        .add("floor", rock(2700.0, 5000.0))
+        .load("axle", 1.0)
+        .build();
+    let film = track.components[2].source;
+    match solve_track(&track) {
+        Err(SolveError::IllConditioned { source, ratio, .. }) => {
+            assert_eq!(source, film);
+            assert!(ratio > tvl_solver::plan::ILL_CONDITIONED, "{ratio}");
+        }
+        other => panic!("expected an ill-conditioned system naming the film, got {other:?}"),
+    }
+}
+
 /// A load near the largest double: the system is regular, but the response
 /// overflows; that is reported as an overflow, not as a singular system with
 /// advice to add damping.
