@@ -304,3 +304,52 @@ fn a_cost_tie_made_by_floating_point_sums_goes_to_the_quieter_design() {
     let table = String::from_utf8_lossy(&out.stdout);
     assert!(table.contains("cost 12.13 per m"), "{table}");
 }
+
+// ------------------------------------- check refuses what optimize refuses
+
+/// Each of these `choose` lines makes some design of the example fail in
+/// `tvl optimize`; `tvl check` must refuse the file already, with the named
+/// code. A rock chosen as another rock is fine for both.
+#[test]
+fn check_rejects_every_file_optimize_would_reject() {
+    let example = std::fs::read_to_string(example()).unwrap();
+    let keep_one = |line: &str| {
+        let text = example
+            .replace("  choose fill.thickness 0.8m 1.2m 1.6m\n", &format!("  {line}\n"))
+            .replace("  choose mat.s 10MN/m3 24MN/m3 40MN/m3\n", "")
+            .replace("  choose ballast.thickness 0.45m 0.6m\n", "");
+        assert!(text.contains(line) && !text.contains("choose mat.s"), "the example changed");
+        text
+    };
+    let cases = [
+        ("choose fill as spring k=100MN/m damp=10%", "tvl::structure"),
+        ("choose levelling as rock rho=2700kg/m3 cp=3000m/s", "tvl::structure"),
+        ("choose floor as layer thickness=1m rho=2700kg/m3 E=3GPa damp=5%", "tvl::structure"),
+        ("choose sleeper as layer thickness=0.2m rho=2400kg/m3 E=30GPa damp=2%", "tvl::structure"),
+        ("choose fill.thickness 0.8m 1e-300m", "tvl::range"),
+        ("choose fill as layer thickness=1e-300m rho=1900kg/m3 E=100MPa damp=15%", "tvl::range"),
+        ("choose wagon.mass 0kg 100kg", "tvl::range"),
+    ];
+    for (i, (line, code)) in cases.iter().enumerate() {
+        let path = tmp(&format!("refused{i}.tvl"));
+        std::fs::write(&path, keep_one(line)).unwrap();
+        let out = tvl().args(["optimize"]).arg(&path).output().unwrap();
+        assert_eq!(out.status.code(), Some(1), "optimize accepts `{line}`");
+        let out = tvl().args(["check"]).arg(&path).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "check accepts `{line}`:\n{err}");
+        assert!(err.contains(code), "`{line}`: no {code} in:\n{err}");
+    }
+    let path = tmp("rock-as-rock.tvl");
+    std::fs::write(&path, keep_one("choose floor as rock rho=2600kg/m3 cp=4000m/s")).unwrap();
+    for cmd in ["check", "optimize"] {
+        let out = tvl().arg(cmd).arg(&path).output().unwrap();
+        assert!(out.status.success(), "{cmd}: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    // A value listed twice is a warning, and both commands go on.
+    let path = tmp("twice.tvl");
+    std::fs::write(&path, keep_one("choose fill.thickness 0.8m 800mm")).unwrap();
+    let out = tvl().arg("check").arg(&path).output().unwrap();
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("tvl::warning::duplicate_choice"));
+}

@@ -1945,8 +1945,13 @@ fn build_kind(schema: &KindSchema, v: &Values, cx: &mut Cx, at: Span) -> Option<
         "layer" => {
             let rho = g("rho")?;
             let e = if given("cp") { rho * g("cp")?.powi(2) } else { g("E")? };
+            let thickness = g("thickness")?;
+            let thickness_at = schema.param_index("thickness").and_then(|i| v.given[i]).unwrap_or(at);
+            if !levels::layer_thick_enough(thickness, thickness_at, cx) {
+                return None;
+            }
             ComponentKind::Layer {
-                thickness: g("thickness")?,
+                thickness,
                 rho,
                 e,
                 damping,

@@ -635,6 +635,43 @@ pub(super) fn lower_choices(
                     _ => ok = false,
                 }
             }
+            if !ok {
+                continue;
+            }
+            // What a design with one of these values would fail on, said here,
+            // so that `tvl check` passes only files `tvl optimize` can search.
+            for (v, &x) in values.iter().zip(&si) {
+                let fails = match (kind.text.as_str(), param.text.as_str()) {
+                    ("layer", "thickness") => !layer_thick_enough(x, v.span(), cx),
+                    ("mass_spring", "mass") if x <= 0.0 && given(params, "f0") && !given(params, "k") => {
+                        cx.push(
+                            Diagnostic::new(Code::Range, v.span(), "`f0` with a zero mass gives no stiffness")
+                                .with_label("k = m(2πf0)² = 0 in this design")
+                                .with_help(format!(
+                                    "`{} {}` gives `f0`: choose masses above zero",
+                                    kind.text, component.text
+                                )),
+                        );
+                        true
+                    }
+                    _ => false,
+                };
+                ok &= !fails;
+            }
+            for (j, (v, x)) in values.iter().zip(&si).enumerate() {
+                if let Some(i) = si[..j].iter().position(|y| y == x) {
+                    cx.push(
+                        Diagnostic::new(
+                            Code::WarnDuplicateChoice,
+                            v.span(),
+                            format!("`choose {key}` lists {} twice", value_text(&values[i])),
+                        )
+                        .with_label("the same value again")
+                        .with_related(values[i].span(), "first here")
+                        .with_help("each value is one more design to solve: list it once"),
+                    );
+                }
+            }
             if !ok || tracks.is_none() {
                 continue;
             }
@@ -778,6 +815,81 @@ fn lower_alternatives(
                 ok = false;
                 continue;
             };
+            // What the designs with this alternative would fail on.
+            let is_rock = kind.text == "rock";
+            if is_rock != (comp.0.text == "rock") {
+                let (message, help) = if is_rock {
+                    (
+                        format!("`{}` is no rock: it cannot be chosen as one", component.text),
+                        "a track has one `rock`, its last component: choose alternatives of that rock (`choose FLOOR \
+                         as rock …`)"
+                            .to_string(),
+                    )
+                } else {
+                    (
+                        format!("`{}` is the track's rock: its alternatives are rocks", component.text),
+                        format!(
+                            "a track ends in one `rock`: write `choose {} as rock …`, or add the {} as a component \
+                             above the rock",
+                            component.text, kind.text
+                        ),
+                    )
+                };
+                cx.push(
+                    Diagnostic::new(Code::Structure, at, message)
+                        .with_label(format!("as {}", kind.text))
+                        .with_related(comp.2, "written here")
+                        .with_help(help),
+                );
+                ok = false;
+                continue;
+            }
+            let needs_spread = match &schema.needs_spread {
+                crate::registry::NeedsSpread::Never => false,
+                crate::registry::NeedsSpread::Always => true,
+                crate::registry::NeedsSpread::When(ps) => ps.iter().any(|p| v.given(schema, p)),
+            };
+            let spread_above =
+                stmts.iter().any(|c| matches!(c.kind, StmtKind::Spread { .. }) && c.span.start < comp.2.start);
+            if needs_spread && !spread_above {
+                cx.push(
+                    Diagnostic::new(
+                        Code::Structure,
+                        at,
+                        format!("{owner} needs the load spreading, but `{}` stands above the `spread`", component.text),
+                    )
+                    .with_label("area unknown here")
+                    .with_related(comp.2, "the component stands here")
+                    .with_help(
+                        "choose an alternative that does not depend on area, or move the `spread` above the component",
+                    ),
+                );
+                ok = false;
+                continue;
+            }
+            if cost.is_none() && ck.thickness() <= 0.0 {
+                // Priced by the component's own `cost`: a `per_m3` one needs a thickness.
+                let per_m3 = stmts.iter().find_map(|c| match &c.kind {
+                    StmtKind::Cost { target, options } if target.text == component.text => {
+                        options.iter().any(|o| o.key.text == "per_m3").then_some(c.span)
+                    }
+                    _ => None,
+                });
+                if let Some(cost_span) = per_m3 {
+                    cx.push(
+                        Diagnostic::new(
+                            Code::Structure,
+                            at,
+                            format!("{owner} has no thickness, but `cost {}` is `per_m3`", component.text),
+                        )
+                        .with_label("no thickness")
+                        .with_related(cost_span, "priced per m3 here")
+                        .with_help("give this alternative its own price: `… cost per_m=…` at the end of the line"),
+                    );
+                    ok = false;
+                    continue;
+                }
+            }
             let cost_text = match cost {
                 None => None,
                 Some(opts) => {
@@ -805,12 +917,36 @@ fn lower_alternatives(
             let text = format!("{} {} {}", kind.text, component.text, opts_text(params)).trim_end().to_string();
             match groups.iter_mut().find(|g| g.0 == component.text) {
                 Some(g) => {
+                    if let Some(i) = g.1.iter().position(|a| a.0 == text && a.1 == cost_text) {
+                        cx.push(
+                            Diagnostic::new(
+                                Code::WarnDuplicateChoice,
+                                s.span,
+                                format!("this alternative of `{}` is listed already", component.text),
+                            )
+                            .with_label("the same alternative again")
+                            .with_related(g.2[i], "first here")
+                            .with_help("each alternative is one more design to solve: list it once"),
+                        );
+                    }
                     g.1.push((text, cost_text));
                     g.2.push(s.span);
                 }
                 None => {
                     let written =
                         format!("{} {} {}", comp.0.text, component.text, opts_text(comp.1)).trim_end().to_string();
+                    if written == text && cost_text.is_none() {
+                        cx.push(
+                            Diagnostic::new(
+                                Code::WarnDuplicateChoice,
+                                s.span,
+                                format!("this alternative of `{}` is the component as written", component.text),
+                            )
+                            .with_label("the same alternative again")
+                            .with_related(comp.2, "written here")
+                            .with_help("the written component is the first alternative already: list it once"),
+                        );
+                    }
                     groups.push((
                         component.text.clone(),
                         vec![(written, None), (text, cost_text)],
@@ -850,6 +986,41 @@ fn lower_alternatives(
         }
     }
     out
+}
+
+/// Whether a component statement's options give `key`.
+fn given(params: &[crate::syntax::Opt], key: &str) -> bool {
+    params.iter().any(|o| o.key.text == key)
+}
+
+/// The thinnest `layer` tvl accepts, m. Below a micrometre a layer's
+/// stiffness E·A/h is at least about 1e12 times that of the rest of any
+/// track (or beyond 1e308), so that its system can only end singular, or as an
+/// overflow, in 64-bit arithmetic (docs/language.md, `layer`).
+pub(super) const MIN_LAYER_THICKNESS: f64 = 1e-6;
+
+/// Whether a layer thickness `h` (m, written at `at`) can be solved; if not,
+/// says so.
+pub(super) fn layer_thick_enough(h: f64, at: Span, cx: &mut Cx) -> bool {
+    if h >= MIN_LAYER_THICKNESS {
+        return true;
+    }
+    cx.push(
+        Diagnostic::new(
+            Code::Range,
+            at,
+            format!(
+                "a layer thinner than 1 µm cannot be solved, found {}",
+                super::format_value(h, Some(Dimension::LENGTH))
+            ),
+        )
+        .with_label("too thin")
+        .with_help(
+            "its stiffness E·A/h would swamp the rest of the track beyond 64-bit precision: write the thickness \
+             with its unit (e.g. `thickness=25mm`), or leave the layer out",
+        ),
+    );
+    false
 }
 
 fn value_text(v: &Value) -> String {
