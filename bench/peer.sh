@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# Run the NumPy peer (../shared/peers/numpy_chain.py) and tvl on the same model
-# (Table 2, alternative 3: ../shared/peers/table2_alt3.json and
-# bench/table2-alt3.tvl) and the same grid, in one run, and print both
+# Run the NumPy peer and tvl on the same model (Table 2, alternative 3: the
+# peer's table2_alt3.json and bench/table2-alt3.tvl) and the same grid, in one run, and print both
 # in-process solve times, their ratio, and the largest difference of the band
 # levels the two print.
 #
-#   bench/peer.sh [POINTS] [REPEAT] [ROUNDS]   (default 1000000 points, 3 repeats, 3 rounds)
+#   TVL_PEER=DIR bench/peer.sh [POINTS] [REPEAT] [ROUNDS]   (default 1000000 points, 3 repeats, 3 rounds)
+#
+# The peer is an independent NumPy program that is not part of this
+# repository: TVL_PEER names the folder that holds its numpy_chain.py and
+# table2_alt3.json.
 #
 # Each program times REPEAT solves itself and prints their mean (the peer's own
 # timing). The programs run in ROUNDS interleaved rounds (peer, tvl on 1 thread,
@@ -20,14 +23,14 @@ cd "$(dirname "$0")/.."
 points=${1:-1000000}
 repeat=${2:-3}
 rounds=${3:-3}
-shared=${TVL_SHARED:-../shared}
+peer=${TVL_PEER:?set TVL_PEER to the folder of the NumPy peer (numpy_chain.py, table2_alt3.json)}
 cargo build --release -q -p tvl-solver --example peer
 target/release/examples/peer bench/table2-alt3.tvl --points 1000 2>&1 >/dev/null
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 for r in $(seq "$rounds"); do
-  env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE python3 "$shared/peers/numpy_chain.py" \
-    "$shared/peers/table2_alt3.json" --points "$points" --repeat "$repeat" >"$out/peer.$r"
+  env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE python3 "$peer/numpy_chain.py" \
+    "$peer/table2_alt3.json" --points "$points" --repeat "$repeat" >"$out/peer.$r"
   target/release/examples/peer bench/table2-alt3.tvl --points "$points" --repeat "$repeat" --threads 1 \
     >"$out/tvl1.$r" 2>/dev/null
   target/release/examples/peer bench/table2-alt3.tvl --points "$points" --repeat "$repeat" --threads 2 \

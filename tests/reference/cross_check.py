@@ -19,10 +19,10 @@ Every number tvl reports is compared:
 
 Before the models, `self_checks()` tests the reference itself against closed
 forms, without tvl: the static limit (F_floor → the sum of the loads), the
-SPEC §4 / Fig. 6 formula for a nearly massless ballast on a mat, exact slicing
+the paper's Fig. 6 formula for a nearly massless ballast on a mat, exact slicing
 at angle 0, the thick-layer radiation impedance and dashpot → rigid.
 
-The binary is $TVL_BIN (default /work/main/target/debug/tvl). Arguments, if
+The binary is $TVL_BIN (default: target/debug/tvl of this workspace). Arguments, if
 any, select models by name (`self` for the self-checks). One line is printed
 per model and a final line `N passed, M failed`; the exit status is 1 on any
 failure.
@@ -43,7 +43,10 @@ sys.dont_write_bytecode = True  # leave no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from reference_solver import Chain, element_matrix, solve_model, solve_track  # noqa: E402
 
-TVL_BIN = os.environ.get("TVL_BIN", "/work/main/target/debug/tvl")
+TVL_BIN = os.environ.get(
+    "TVL_BIN",
+    os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "target", "debug", "tvl"),
+)
 TOL_VEC = 1e-9
 TOL_DB = 1e-9
 TOL_GEOM = 1e-12
@@ -1175,7 +1178,7 @@ def self_checks() -> list[str]:
         if not e < 1e-6:
             errors.append(f"static limit ({coupling}): F_floor off by {e:.2e}")
 
-    # SPEC §4 / Fig. 6: a mass on a massless spring s_B on a mat s_M on a rigid floor
+    # the paper's Fig. 6: a mass on a massless spring s_B on a mat s_M on a rigid floor
     A, h, E, xi = 0.78, 0.6, 180e6, 0.15
     m = 1500.0
     grid = {"lo": 10.0, "hi": 300.0, "step": 10.0}

@@ -1,9 +1,9 @@
-"""An independent reference implementation of the tvl model (SPEC §1.3–§2.6).
+"""An independent reference implementation of the tvl model (docs/language.md and docs/model.md).
 
-Written from SPEC.md and the paper alone, *without* reading the Rust solver, so
+Written from docs/model.md and the paper alone, *without* reading the Rust solver, so
 that `cross_check.py` can compare `tvl solve --format json` against it. It uses
 numpy only and is deliberately plain: every element matrix is written out as in
-SPEC §2.2, the layer is evaluated with numpy's complex cos/sin (keep κh moderate
+docs/model.md, the layer is evaluated with numpy's complex cos/sin (keep κh moderate
 in test models), the global matrix is assembled as a dense (N+1)×(N+1) array and
 solved with `numpy.linalg.solve` (LAPACK `?gesv`), not a tridiagonal solver.
 
@@ -31,12 +31,12 @@ A model is a plain dict (or the equivalent JSON) in SI units:
       "comparisons": [{"tracks": ["alt1", "alt2"], "reference": "reference"}],
     }
 
-Parameter alternatives (SPEC §1.4): spring `k` | `s`; mass_spring `k` | `f0`;
+Parameter alternatives (docs/language.md): spring `k` | `s`; mass_spring `k` | `f0`;
 mat `s` | `k` and `rho` | `mass` (default mass 0); layer `E` | `cp`; rock
 `cp` | `E`; every damped kind `damp` (ξ) | `loss` (η = 2ξ), default 0; spread
 `length`+`width` | `area` (a square), `angle` default 0.
 
-`solve_model(model)` returns a dict shaped like SPEC §3's JSON (complex values
+`solve_model(model)` returns a dict shaped like `tvl solve --format json` (docs/schema/solve.schema.json) (complex values
 as numpy complex arrays, not [re, im] pairs).
 """
 
@@ -49,12 +49,12 @@ import numpy as np
 DEFAULT_FREQUENCY = {"lo": 10.0, "hi": 500.0, "step": 1.0}
 DEFAULT_BANDS = [20.0, 315.0]
 TWO_NODE_KINDS = ("spring", "mass_spring", "mat", "layer")
-V_REF = 1e-9  # m/s, SPEC §2.6
+V_REF = 1e-9  # m/s, docs/model.md
 F_REF = 1.0  # N
 
 
 # --------------------------------------------------------------------------
-# frequency grid (SPEC §1.3)
+# frequency grid (docs/language.md)
 
 
 def frequency_grid(spec: dict) -> np.ndarray:
@@ -77,7 +77,7 @@ def frequency_grid(spec: dict) -> np.ndarray:
 
 
 # --------------------------------------------------------------------------
-# third-octave bands (SPEC §2.6)
+# third-octave bands (docs/model.md)
 
 _PREFERRED = [1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0]
 
@@ -107,7 +107,7 @@ def band_rms(f: np.ndarray, x: np.ndarray, n: int) -> float:
 
 
 # --------------------------------------------------------------------------
-# the chain: nodes, depths, areas, elements (SPEC §2.1, §2.3)
+# the chain: nodes, depths, areas, elements (docs/model.md)
 
 
 def _xi(p: dict) -> float:
@@ -232,7 +232,7 @@ class Chain:
 
 
 # --------------------------------------------------------------------------
-# element matrices (SPEC §2.2)
+# element matrices (the paper's eqs. 1–3)
 
 
 def element_matrix(el: dict, w: float) -> np.ndarray:
@@ -280,7 +280,7 @@ def rock_impedance(rock: dict, area: float) -> float:
 
 
 # --------------------------------------------------------------------------
-# solving (SPEC §2.4, §2.5)
+# solving (the paper's eqs. 5–8)
 
 
 def solve_track(track: dict, grid_spec: dict, bands_range) -> dict:

@@ -222,7 +222,7 @@ fn entry(stroke: Stroke, text: impl Into<String>) -> LegendEntry {
 }
 
 /// Third-octave band values as steps: a horizontal segment over each band's
-/// edges centre·10^(±1/20) (SPEC §2.6), joined where bands meet.
+/// edges centre·10^(±1/20) (docs/model.md, "Third-octave bands"), joined where bands meet.
 fn band_steps(numbers: &[i32], values: &[f64]) -> Vec<(f64, f64)> {
     let mut pts = Vec::with_capacity(2 * numbers.len());
     for (&n, &v) in numbers.iter().zip(values) {

@@ -1,5 +1,5 @@
 //! `tvl solve`: check, solve every track and comparison, and write a table,
-//! CSV or JSON (SPEC §3).
+//! CSV or JSON (docs/outputs.md, docs/schema/solve.schema.json).
 
 use std::io::{self, Write};
 use std::path::PathBuf;
@@ -548,7 +548,7 @@ fn json_limit<'a>(model: &Model, sol: &'a ModelSolution, l: &'a LimitReport) -> 
 }
 
 // ---------------------------------------------------------------------------
-// JSON (SPEC §3)
+// JSON (docs/outputs.md, docs/schema/solve.schema.json)
 
 /// A complex number as `[re, im]`.
 struct C(Complex64);

@@ -42,7 +42,7 @@ pub fn solve_all(model: &Model) -> Result<Vec<SweepSolution>, SolveError> {
     Ok(out)
 }
 
-/// The JSON of one sweep (SPEC-style shape, see docs/language.md).
+/// The JSON of one sweep (docs/outputs.md, `sweeps` in docs/schema/solve.schema.json).
 #[derive(Serialize)]
 pub struct JsonSweep<'a> {
     track: &'a str,

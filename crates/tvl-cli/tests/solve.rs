@@ -1,6 +1,6 @@
 //! `tvl solve` end to end on every example: insta snapshots of the table and of
 //! the JSON (numbers rounded to 6 significant digits so they are stable across
-//! machines), the SPEC §3 JSON shape, CSV shape, exit codes and atomic output.
+//! machines), the JSON shape of docs/schema/solve.schema.json, CSV shape, exit codes and atomic output.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -90,7 +90,7 @@ fn table_and_json_of_every_example() {
     }
 }
 
-/// The keys and lengths of SPEC §3.
+/// The keys and lengths of docs/outputs.md.
 fn check_shape(j: &Value, name: &str) {
     assert_eq!(j["schema_version"], 1, "{name}");
     for t in j["tracks"].as_array().unwrap() {
@@ -120,7 +120,7 @@ fn check_shape(j: &Value, name: &str) {
 }
 
 #[test]
-fn csv_has_one_row_per_frequency_and_the_columns_of_spec() {
+fn csv_has_one_row_per_frequency_and_the_documented_columns() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/getting-started.tvl");
     for q in ["disp", "vel", "acc"] {
         let out = tvl().args(["solve", "--format", "csv", "--quantity", q]).arg(&path).output().unwrap();

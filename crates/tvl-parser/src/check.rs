@@ -17,7 +17,7 @@ use crate::units::{self, Dimension};
 mod levels;
 mod profile;
 
-/// The largest frequency grid accepted, in points (SPEC leaves the limit to us;
+/// The largest frequency grid accepted, in points (the paper sets none;
 /// docs/language.md states it). Larger requests are a `tvl::frequency` error,
 /// not an out-of-memory kill.
 pub const MAX_GRID_POINTS: usize = 2_000_000;
@@ -1333,7 +1333,7 @@ fn lower_track(
                     comp_names.insert(name.text.clone(), name.span);
                 }
                 if let Some(column) = FLOOR_COLUMNS.iter().find(|c| **c == name.text) {
-                    // SPEC §4: the CSV has `<node>_re` per node and `floor_force_re`,
+                    // docs/language.md: the CSV has `<node>_re` per node and `floor_force_re`,
                     // `floor_velocity_re` for the floor; this node's would repeat them.
                     cx.push(
                         Diagnostic::new(

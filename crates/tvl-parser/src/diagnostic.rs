@@ -42,7 +42,7 @@ pub enum Severity {
     Warning,
 }
 
-/// The stable diagnostic codes of SPEC §1.5.
+/// The stable diagnostic codes (docs/language.md, "Diagnostics").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Code {
     Syntax,

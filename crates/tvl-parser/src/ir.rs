@@ -263,7 +263,7 @@ pub enum SpreadShape {
 
 impl Spread {
     /// The area at `depth`: A(z) = (L + 2 z tanθ)(B + 2 z tanθ) for a prism
-    /// (SPEC §2.3), π (r₀ + z tanθ)² for a cone.
+    /// (the paper's §2.1, docs/model.md), π (r₀ + z tanθ)² for a cone.
     pub fn area_at(&self, depth: f64) -> f64 {
         match self.shape {
             SpreadShape::Prism => {
@@ -315,7 +315,7 @@ pub enum MatMass {
 pub enum Coupling {
     /// The paper's partition: U_N = 0, then v = F / (ρ C A) (eq. 6–7).
     Rigid,
-    /// iωρCA added to K_NN and all N+1 nodes solved (SPEC §2.4).
+    /// iωρCA added to K_NN and all N+1 nodes solved (docs/model.md).
     Dashpot,
     /// Wolf's cone model of a disk of the footprint's area on a half-space with
     /// Poisson's ratio `nu` (the rock's `cp` is its P-wave speed): S(ω) = K +
@@ -323,7 +323,7 @@ pub enum Coupling {
     Cone { nu: f64 },
 }
 
-/// The built-in kinds of SPEC §1.4, plus plugin kinds. Damping is always the
+/// The built-in kinds of docs/language.md, plus plugin kinds. Damping is always the
 /// damping ratio ξ (a `loss` factor η is stored as η/2).
 #[derive(Debug, Clone, PartialEq)]
 pub enum ComponentKind {

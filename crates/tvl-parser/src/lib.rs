@@ -1,6 +1,6 @@
 //! The .tvl front end: text → syntax tree with spans → checked IR.
 //!
-//! This crate parses the language of SPEC §1 ([`syntax`]), checks units and
+//! This crate parses the language of docs/language.md ([`syntax`]), checks units and
 //! dimensions ([`units`]), validates component parameters against the schemas
 //! of the kind [`registry`], and lowers a file to the [`ir::Model`] the solver
 //! consumes ([`check()`]). It reports every problem at once as [`Diagnostic`]s

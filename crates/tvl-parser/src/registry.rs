@@ -220,7 +220,7 @@ impl Default for Registry {
 pub const BUILTIN_KINDS: [&str; 6] = ["mass", "spring", "mass_spring", "mat", "layer", "rock"];
 
 impl Registry {
-    /// The built-in kinds of SPEC §1.4.
+    /// The built-in kinds (docs/language.md, "Built-in component kinds").
     pub fn builtin() -> Self {
         use Dimension as D;
         let mut kinds = BTreeMap::new();

@@ -1,4 +1,4 @@
-//! Rendering diagnostics: human (miette's graphical report) and JSON (SPEC §3).
+//! Rendering diagnostics: human (miette's graphical report) and JSON (docs/outputs.md, docs/schema/check.schema.json).
 
 use std::fmt;
 
@@ -17,7 +17,7 @@ struct Report<'a> {
 }
 
 /// The named source text. miette 7 counts the column of the `file:line:col`
-/// header in bytes; SPEC §1.5 wants characters (as [`line_column`] counts), so
+/// header in bytes; docs/language.md promises characters (as [`line_column`] counts), so
 /// this source hands miette the character column.
 struct Source {
     name: String,
@@ -143,7 +143,7 @@ pub struct JsonSpan {
     pub length: usize,
 }
 
-/// One entry of `tvl check --format json` (SPEC §3).
+/// One entry of `tvl check --format json` (docs/schema/check.schema.json).
 #[derive(Debug, Clone, Serialize)]
 pub struct JsonDiagnostic {
     pub code: String,

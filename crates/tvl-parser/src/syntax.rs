@@ -478,7 +478,7 @@ fn names_in(stmt: &Stmt) -> Vec<(&Ident, &'static str)> {
     }
 }
 
-/// `track` is the one reserved word (SPEC §1.1): it cannot be a name.
+/// `track` is the one reserved word (docs/language.md): it cannot be a name.
 fn reserved_name(name: &Ident, what: &str, diags: &mut Vec<Diagnostic>) {
     if name.text == "track" {
         diags.push(

@@ -1,4 +1,4 @@
-//! Units and dimensions of quantities (SPEC §1.2).
+//! Units and dimensions of quantities (docs/language.md, "Units").
 //!
 //! A unit expression is unit atoms joined by `*` or `/`, read left to right
 //! (`a/b*c` is a·c/b, `a/b/c` is a/(b·c)). Each atom is an optional SI prefix

@@ -3,7 +3,7 @@
 //!
 //! A plugin is a shared library that adds component kinds: two-node elements
 //! with a symmetric 2×2 complex dynamic stiffness at angular frequency ω
-//! (SPEC §5). [`abi`] holds the `#[repr(C)]` types (mirrored in C by
+//! (docs/plugins.md). [`abi`] holds the `#[repr(C)]` types (mirrored in C by
 //! `include/tvl_plugin.h`); [`sdk`] lets a Rust author implement
 //! [`ComponentKind`] and export it with [`export_plugin!`], panics caught at
 //! the boundary; [`host`] loads a library, validates its descriptor and calls

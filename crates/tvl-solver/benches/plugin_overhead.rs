@@ -144,7 +144,7 @@ fn chain_model() -> Model {
     checked(&text)
 }
 
-/// A usual track (SPEC §4, Table 2 alternative 1) whose one spring, the rail
+/// A usual track (the paper's Table 2, alternative 1) whose one spring, the rail
 /// pad, becomes the plugin kind.
 const TRACK: &str = "tvl 1
 track alt1 {

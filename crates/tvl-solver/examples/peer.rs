@@ -1,5 +1,5 @@
 //! The tvl side of `bench/peer.sh`: solve the first track of a .tvl file
-//! in-process, timed like `../shared/peers/numpy_chain.py` (wall time of the
+//! in-process, timed like the NumPy peer (see `bench/peer.sh`) (wall time of the
 //! solve alone, excluding start-up and parsing), and print the same lines:
 //! `solve_seconds S points N`, then the third-octave floor velocity levels.
 //!

@@ -1,4 +1,4 @@
-//! Times a sweep of the NumPy peer's chain (`table2_alt3`, /work/shared/peers)
+//! Times a sweep of the NumPy peer's chain (`table2_alt3`, the model of bench/table2-alt3.tvl)
 //! over 10–500 Hz. `cargo run --release -p tvl-solver --example sweep -- [POINTS]`
 #[path = "../tests/common/mod.rs"]
 mod common;

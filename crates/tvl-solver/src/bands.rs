@@ -1,4 +1,4 @@
-//! Third-octave band values (SPEC §2.6): the RMS of a spectrum's magnitude over
+//! Third-octave band values (docs/model.md, "Third-octave bands"): the RMS of a spectrum's magnitude over
 //! the grid points inside each band, and levels in dB.
 
 use std::ops::Range;

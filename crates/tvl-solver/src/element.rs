@@ -1,4 +1,4 @@
-//! Element dynamic stiffnesses (SPEC §2.2, the paper's eqs. 1–3).
+//! Element dynamic stiffnesses (the paper's eqs. 1–3; docs/model.md).
 //!
 //! Every two-node component becomes an [`Element`] whose constants (damped
 //! stiffness k*, modulus E*, wave speed C*, area) are prepared once; its

@@ -1,5 +1,5 @@
-//! The frequency-domain solver of the 1-D wagon–track–tunnel chain (SPEC §2, the
-//! paper's §2): it turns a checked [`tvl_parser::ir::Model`] into numbers —
+//! The frequency-domain solver of the 1-D wagon–track–tunnel chain (the
+//! paper's §2, docs/model.md): it turns a checked [`tvl_parser::ir::Model`] into numbers —
 //! element dynamic stiffnesses, load spreading, assembly of the tridiagonal
 //! dynamic stiffness, its solve by LU with partial pivoting at every frequency,
 //! floor force, velocity and acceleration, third-octave bands and insertion

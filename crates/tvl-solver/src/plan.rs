@@ -1,7 +1,7 @@
 //! A track prepared for solving: per-element constants computed once, the
 //! frequency-independent part of the tridiagonal dynamic stiffness folded into
 //! arrays, and a per-frequency [`Plan::solve_at`] that assembles and solves
-//! (SPEC §2.4) without allocating.
+//! (the paper's eqs. 5–7) without allocating.
 
 use num_complex::Complex64;
 use tvl_parser::ir::{ComponentKind, Coupling, MatMass, SourceId, SpreadShape, Stiffness, Track};

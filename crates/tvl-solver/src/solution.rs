@@ -1,4 +1,4 @@
-//! Whole-track and whole-model solves (SPEC §2.5): spectra of every node and of
+//! Whole-track and whole-model solves (docs/model.md, "Outputs"): spectra of every node and of
 //! the floor, band levels, and insertion losses of the comparisons.
 
 use std::f64::consts::TAU;

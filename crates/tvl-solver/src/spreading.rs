@@ -1,4 +1,4 @@
-//! Load spreading (SPEC §2.3): the depth of every node below the `spread`
+//! Load spreading (the paper's §2.1): the depth of every node below the `spread`
 //! statement, the area there, and the footprint on the rock.
 
 use tvl_parser::ir::{ComponentKind, Spread, Track};

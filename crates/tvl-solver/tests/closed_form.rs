@@ -1,4 +1,4 @@
-//! SPEC §4, Fig. 6: the paper's validation against Wettschureck's simplified
+//! The paper's Fig. 6: the paper's validation against Wettschureck's simplified
 //! model. A mass m per unit area on a massless ballast spring s_B on a mat s_M on
 //! a rigid floor has IL = 20 lg|(1 − ω²m/s)/(1 − ω²m/s_B)|, s = s_B s_M/(s_B + s_M).
 mod common;

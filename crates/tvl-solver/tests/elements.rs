@@ -1,4 +1,4 @@
-//! Element stiffnesses (SPEC §2.2) against closed forms and limits, and the
+//! Element stiffnesses (the paper's eqs. 1–3) against closed forms and limits, and the
 //! checks on plugin results.
 mod common;
 

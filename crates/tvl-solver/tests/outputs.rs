@@ -1,4 +1,4 @@
-//! What a solve produces (SPEC §2.3, §2.5, §2.6): depths, areas, footprint,
+//! What a solve produces (docs/model.md): depths, areas, footprint,
 //! floor quantities, band levels, insertion losses, and the errors of tracks
 //! that cannot be solved.
 mod common;
@@ -244,10 +244,10 @@ fn band_levels_are_rms_over_the_band() {
     assert_eq!(BandLayout::new(&Bands { first: 20, last: 21 }, &[lo, 100.0]), Err(21));
 }
 
-/// Insertion loss (SPEC §2.5): IL_F = 20 lg|F_R/F_T| and IL_a = 20 lg|a_R/a_T|
+/// Insertion loss (the paper's eq. 8): IL_F = 20 lg|F_R/F_T| and IL_a = 20 lg|a_R/a_T|
 /// per frequency; on a rigid floor IL_a − IL_F = 20 lg(A_T/A_R), the footprint
 /// difference. Band IL is evaluated on the band RMS values. And Table 1 has the
-/// shape of SPEC §4: the mat resonance near 20 Hz (IL < 0), tens of dB by 100 Hz.
+/// shape the paper's Fig. 5(b) shows: the mat resonance near 20 Hz (IL < 0), tens of dB by 100 Hz.
 #[test]
 fn insertion_loss_of_table1() {
     let model = Model {

@@ -1,6 +1,6 @@
 //! The static limit: as ω → 0 inertia vanishes, so the force the chain puts
-//! into the rock equals the sum of the applied loads (SPEC §2.4: "equal to the
-//! applied force in the static limit").
+//! into the rock equals the sum of the applied loads (docs/model.md: the floor force equals the
+//! applied force in the static limit).
 mod common;
 
 use common::*;

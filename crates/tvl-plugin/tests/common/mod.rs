@@ -9,7 +9,7 @@ use std::sync::OnceLock;
 
 use tvl_plugin::host::{self, LoadedPlugin, PluginError};
 
-/// The built-in kinds and statement keywords of SPEC §1 (what the CLI passes).
+/// The built-in kinds and statement keywords of docs/language.md (what the CLI passes).
 pub const RESERVED: &[&str] = &[
     "mass",
     "spring",

@@ -141,7 +141,7 @@ impl TrackBuilder {
     }
 }
 
-/// SPEC §4, Table 1: wagon, unsprung mass, two ballast layers, optionally a mat,
+/// The paper's Table 1: wagon, unsprung mass, two ballast layers, optionally a mat,
 /// rock; 1 kN on the unsprung mass; spread 26.6° under a 2.6 m × 0.3 m sleeper.
 pub fn table1(with_mat: bool) -> Track {
     let mut b = TrackBuilder::new(if with_mat { "mat" } else { "reference" })
@@ -156,7 +156,7 @@ pub fn table1(with_mat: bool) -> Track {
     b.add("floor", rock(2700.0, 5000.0)).load("axle", 1000.0).build()
 }
 
-/// /work/shared/peers/table2_alt3.json: the NumPy peer's benchmark chain.
+/// The NumPy peer's benchmark chain (bench/table2-alt3.tvl: Table 2, alternative 3).
 pub fn table2_alt3() -> Track {
     let f0: f64 = 3.0;
     let k_wagon = 21_300.0 * (std::f64::consts::TAU * f0).powi(2);
