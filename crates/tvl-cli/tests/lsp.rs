@@ -24,11 +24,17 @@ struct Server {
 
 impl Server {
     fn start() -> Server {
+        Server::start_with(Stdio::inherit())
+    }
+
+    /// With the server's standard error on `stderr` (a pipe that the test
+    /// never reads stays in the child handle, open and unread).
+    fn start_with(stderr: Stdio) -> Server {
         let mut child = Command::new(env!("CARGO_BIN_EXE_tvl"))
             .arg("lsp")
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
-            .stderr(Stdio::inherit())
+            .stderr(stderr)
             .spawn()
             .expect("start tvl lsp");
         let stdout = child.stdout.take().unwrap();
@@ -86,6 +92,33 @@ impl Server {
                 return msg["result"].clone();
             }
             self.pending.push(msg);
+        }
+    }
+
+    /// A request whose whole reply (result or error) is returned.
+    fn call(&mut self, method: &str, params: Value) -> Value {
+        let id = self.next_id;
+        self.next_id += 1;
+        self.send(json!({"jsonrpc": "2.0", "id": id, "method": method, "params": params}));
+        loop {
+            let msg = self.next();
+            if msg.get("id") == Some(&json!(id)) {
+                return msg;
+            }
+            self.pending.push(msg);
+        }
+    }
+
+    /// Wait for the process to end after `exit`; its status.
+    fn exit_status(mut self) -> i32 {
+        drop(self.stdin.take());
+        let start = Instant::now();
+        loop {
+            if let Some(status) = self.child.try_wait().unwrap() {
+                return status.code().unwrap_or(-1);
+            }
+            assert!(start.elapsed() < TIMEOUT, "the server did not exit");
+            std::thread::sleep(Duration::from_millis(20));
         }
     }
 
@@ -399,4 +432,206 @@ fn a_malformed_message_does_not_end_the_session() {
     assert!(out.contains(r#""id":7,"error":{"code":-32600"#), "{out}");
     assert!(out.contains(r#""id":2,"result":null"#), "{out}");
     assert_eq!(err.matches("skipped a message that is not JSON-RPC").count(), 3, "{err}");
+}
+
+/// After `shutdown` the server answers every request with InvalidRequest
+/// (-32600), a second `shutdown` too, and still ends with status 0 on `exit`.
+#[test]
+fn requests_after_shutdown_are_invalid() {
+    let mut s = Server::start();
+    s.initialize(json!({}), Value::Null);
+    s.open(FIXED);
+    assert_eq!(s.call("shutdown", Value::Null)["result"], Value::Null);
+    let reply =
+        s.call("textDocument/hover", json!({"textDocument": {"uri": URI}, "position": {"line": 2, "character": 3}}));
+    assert_eq!(reply["error"]["code"], -32600, "{reply}");
+    assert!(reply.get("result").is_none_or(Value::is_null), "{reply}");
+    let again = s.call("shutdown", Value::Null);
+    assert_eq!(again["error"]["code"], -32600, "{again}");
+    s.notify("exit", Value::Null);
+    assert_eq!(s.exit_status(), 0);
+}
+
+/// `exit` without `shutdown` ends with status 1 (as LSP asks).
+#[test]
+fn exit_without_shutdown_is_status_1() {
+    let mut s = Server::start();
+    s.initialize(json!({}), Value::Null);
+    s.notify("exit", Value::Null);
+    assert_eq!(s.exit_status(), 1);
+}
+
+/// The replies on standard output of a raw session, as JSON.
+fn replies(out: &str) -> Vec<Value> {
+    let mut rest = out;
+    let mut all = Vec::new();
+    while let Some(at) = rest.find("\r\n\r\n") {
+        let len: usize = rest[..at].trim().strip_prefix("Content-Length: ").unwrap().parse().unwrap();
+        let body = &rest[at + 4..at + 4 + len];
+        all.push(serde_json::from_str(body).unwrap());
+        rest = &rest[at + 4 + len..];
+    }
+    all
+}
+
+/// A message whose id is neither an integer nor a string is answered, as
+/// JSON-RPC 2.0 asks, with an error to `id: null` (InvalidRequest), and a body
+/// that is not JSON with a parse error (-32700) to `id: null`: never silence.
+#[test]
+fn invalid_ids_get_an_error_reply() {
+    let bad = [
+        r#"{"jsonrpc":"2.0","id":{"a":1},"method":"textDocument/hover","params":{}}"#,
+        r#"{"jsonrpc":"2.0","id":[3],"method":"textDocument/hover","params":{}}"#,
+        r#"{"jsonrpc":"2.0","id":1.5,"method":"textDocument/hover","params":{}}"#,
+        r#"{"jsonrpc":"2.0","id":null,"method":"textDocument/hover","params":{}}"#,
+        r#"{"jsonrpc":"2.0","id":true,"method":"shutdown"}"#,
+        r#"{"jsonrpc":"2.0","id":99999999999999,"method":"textDocument/hover","params":{}}"#,
+        "[1,2,3]",
+    ];
+    let mut input = Vec::new();
+    input.extend(frame(r#"{"jsonrpc":"2.0","id":1,"method":"initialize","params":{"capabilities":{}}}"#));
+    input.extend(frame(r#"{"jsonrpc":"2.0","method":"initialized","params":{}}"#));
+    for body in bad {
+        input.extend(frame(body));
+    }
+    input.extend(frame("{not json"));
+    input.extend(frame(r#"{"jsonrpc":"2.0","id":"s-2","method":"shutdown"}"#));
+    input.extend(frame(r#"{"jsonrpc":"2.0","method":"exit"}"#));
+    let (code, out, err) = raw_session(&input);
+    assert_eq!(code, Some(0), "{err}");
+    let replies = replies(&out);
+    let to_null: Vec<&Value> = replies.iter().filter(|r| r.get("id") == Some(&Value::Null)).collect();
+    assert_eq!(to_null.len(), bad.len() + 1, "one error to id null per invalid message: {replies:#?}");
+    for r in &to_null[..bad.len()] {
+        assert_eq!(r["error"]["code"], -32600, "{r}");
+        assert_eq!(r["jsonrpc"], "2.0", "{r}");
+    }
+    assert_eq!(to_null[bad.len()]["error"]["code"], -32700, "{:#}", to_null[bad.len()]);
+    assert!(replies.iter().any(|r| r["id"] == "s-2" && r["result"].is_null()), "{replies:#?}");
+}
+
+/// A document of about 100 KB: `n` tracks like FIXED.
+fn big_document(last: bool) -> String {
+    let mut text = String::new();
+    let mut i = 0;
+    while text.len() < 100_000 {
+        text.push_str(&FIXED.replace("track t {", &format!("track t{i} {{")));
+        i += 1;
+    }
+    if last {
+        // Only the last version has an error, so its diagnostics are known.
+        text.push_str(&FIXED.replace("track t {", "track last {").replace("mass=300kg", "mass=300kg dump=1"));
+    }
+    text
+}
+
+/// A burst of 1000 full-text edits of a 100 KB document is coalesced: the
+/// diagnostics of the last version arrive (within a generous timeout, no
+/// speed assertion), and far from every intermediate version is analysed.
+#[test]
+fn a_burst_of_edits_is_coalesced() {
+    let mut s = Server::start();
+    s.initialize(json!({}), Value::Null);
+    let text = big_document(false);
+    assert!(text.len() >= 100_000);
+    let first = s.open(&text);
+    assert_eq!(first["diagnostics"], json!([]), "the document checks clean");
+    let last_text = big_document(true);
+    const EDITS: i32 = 1000;
+    for version in 2..=EDITS + 1 {
+        let t = if version == EDITS + 1 { &last_text } else { &text };
+        s.notify(
+            "textDocument/didChange",
+            json!({"textDocument": {"uri": URI, "version": version}, "contentChanges": [{"text": t}]}),
+        );
+    }
+    let deadline = Instant::now() + Duration::from_secs(120);
+    let mut published = Vec::new();
+    let last = loop {
+        assert!(Instant::now() < deadline, "no diagnostics for the last version; {} published", published.len());
+        let p = s.notification("textDocument/publishDiagnostics");
+        let version = p["version"].as_i64().unwrap();
+        published.push(version);
+        if version == i64::from(EDITS + 1) {
+            break p;
+        }
+    };
+    assert!(published.windows(2).all(|w| w[0] < w[1]), "versions are published in order: {published:?}");
+    eprintln!("{} of {EDITS} versions analysed", published.len());
+    assert!(
+        published.len() < (EDITS as usize) / 2,
+        "{} of {EDITS} versions were analysed: the burst was not coalesced",
+        published.len()
+    );
+    let unknown = diagnostic(&last, "tvl::unknown_param");
+    assert!(unknown["message"].as_str().unwrap().contains("`dump`"), "{unknown:#}");
+    // A request after the burst sees the last text.
+    let hover = s.at("textDocument/hover", 2, 3);
+    assert!(hover["contents"]["value"].as_str().unwrap().contains("mass"), "{hover}");
+    assert_eq!(s.stop(), 0);
+}
+
+/// The server never blocks on its own standard error: with stderr a pipe that
+/// nobody reads, thousands of log lines (one per malformed message, ~1 MB in
+/// all, far beyond a pipe's buffer) do not stop it from answering, nor from
+/// an orderly exit.
+#[test]
+fn a_full_stderr_pipe_does_not_block_the_server() {
+    let mut s = Server::start_with(Stdio::piped());
+    s.initialize(json!({}), Value::Null);
+    let junk = format!("{{not json {}", "x".repeat(300));
+    // Written from a thread: a server stuck on its stderr stops reading its
+    // input, and the writes would block this test instead of failing it.
+    let mut stdin = s.stdin.take().unwrap();
+    let (tx, rx) = mpsc::channel();
+    std::thread::spawn(move || {
+        for _ in 0..3000 {
+            if write!(stdin, "Content-Length: {}\r\n\r\n{junk}", junk.len()).is_err() {
+                return;
+            }
+        }
+        if stdin.flush().is_ok() {
+            let _ = tx.send(stdin);
+        }
+    });
+    s.stdin = Some(rx.recv_timeout(TIMEOUT).expect("the server keeps reading its input"));
+    // Every junk body is answered (a parse error to id null), then the session goes on.
+    for _ in 0..3000 {
+        let reply = s.next();
+        assert_eq!(reply["error"]["code"], -32700, "{reply}");
+    }
+    let published = s.open(BROKEN);
+    assert!(!published["diagnostics"].as_array().unwrap().is_empty());
+    let hover = s.at("textDocument/hover", 4, 3);
+    assert!(hover["contents"]["value"].as_str().unwrap().contains("layer"), "{hover}");
+    assert_eq!(s.stop(), 0);
+}
+
+/// `profile` is offered at the top level and explained by hover, with its
+/// two forms after the name and the parameters of `law`.
+#[test]
+fn profile_in_hover_and_completion() {
+    let mut s = Server::start();
+    s.initialize(json!({}), Value::Null);
+    let text = format!("profile fill_E law E_ref=100MPa n=0.5\n\n{FIXED}profile p \nprofile q law \n");
+    s.open(&text);
+    let top = labels(&s.at("textDocument/completion", 1, 0));
+    assert!(top.contains(&"profile".to_string()), "{top:?}");
+    let in_track = labels(&s.at("textDocument/completion", 4, 2));
+    assert!(!in_track.contains(&"profile".to_string()), "a profile stands at the top level: {in_track:?}");
+    let forms = labels(&s.at("textDocument/completion", 10, 10));
+    assert_eq!(forms, ["table", "law"]);
+    let params = labels(&s.at("textDocument/completion", 11, 14));
+    for p in ["E_ref", "p_ref", "n", "K0", "axle", "E_min"] {
+        assert!(params.contains(&p.to_string()), "{p} missing from {params:?}");
+    }
+    let hover = s.at("textDocument/hover", 0, 3);
+    let text = hover["contents"]["value"].as_str().unwrap();
+    assert!(text.contains("`profile NAME table") && text.contains("depth"), "{text}");
+    let hover = s.at("textDocument/hover", 0, 16);
+    assert!(hover["contents"]["value"].as_str().unwrap().contains("confining-stress law"), "{hover}");
+    let hover = s.at("textDocument/hover", 0, 21);
+    let text = hover["contents"]["value"].as_str().unwrap();
+    assert!(text.contains("`E_ref`") && text.contains("1e8 Pa"), "{text}");
+    assert_eq!(s.stop(), 0);
 }

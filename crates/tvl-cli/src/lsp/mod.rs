@@ -10,12 +10,23 @@
 //! under `catch_unwind`, and a panic becomes an error response and a line on
 //! standard error. Plugins are never loaded unless the client sets the
 //! initialization option `{"loadPlugins": true}`.
+//!
+//! Protocol rules kept here: after `shutdown` every request is answered with
+//! `InvalidRequest` and only `exit` is acted on; a body that is not a valid
+//! message is answered with an error ([`transport`]); a burst of `didChange`
+//! is coalesced — when a change is followed, among the messages already
+//! received, by a later full change of the same document with no request in
+//! between, the earlier one is skipped, so only the latest text is checked
+//! and published; the log never blocks the server ([`log`]).
 
 mod analysis;
 mod handlers;
 mod line_index;
+mod log;
 mod transport;
 mod world;
+
+use std::collections::VecDeque;
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
@@ -31,6 +42,7 @@ use lsp_types::{
 };
 
 use line_index::Encoding;
+use log::log;
 use world::World;
 
 #[derive(clap::Args, Debug)]
@@ -46,20 +58,22 @@ pub struct LspArgs {
 /// `--plugin` libraries: loaded only once the client enables `loadPlugins`,
 /// never with `no_plugins`.
 pub fn run(_args: &LspArgs, plugins: &[PathBuf], no_plugins: bool) -> u8 {
+    log::start();
     let (connection, writer) = transport::stdio();
     let code = match serve(&connection, plugins, no_plugins) {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("tvl lsp: {e}");
+            log!("tvl lsp: {e}");
             1
         }
     };
     drop(connection);
     match writer.join() {
         Ok(Ok(())) => {}
-        Ok(Err(e)) => eprintln!("tvl lsp: cannot write to standard output: {e}"),
-        Err(_) => eprintln!("tvl lsp: the writer thread failed"),
+        Ok(Err(e)) => log!("tvl lsp: cannot write to standard output: {e}"),
+        Err(_) => log!("tvl lsp: the writer thread failed"),
     }
+    log::flush(std::time::Duration::from_millis(500));
     code
 }
 
@@ -87,35 +101,37 @@ fn serve(connection: &Connection, plugins: &[PathBuf], no_plugins: bool) -> Resu
     };
     let result = serde_json::to_value(result).map_err(|e| e.to_string())?;
     connection.initialize_finish(id, result).map_err(|e| e.to_string())?;
-    eprintln!(
+    log!(
         "tvl lsp: ready (positions in {}, plugins {})",
         if utf8 { "UTF-8" } else { "UTF-16" },
         if load_plugins { "enabled" } else { "not loaded" }
     );
 
     let mut world = World::new(encoding, load_plugins, plugins);
-    for msg in &connection.receiver {
+    let send = |msg: Message| connection.sender.send(msg).map_err(|e| e.to_string());
+    let mut inbox = Inbox { connection, queue: VecDeque::new() };
+    let mut shut_down = false;
+    while let Some(msg) = inbox.next() {
         match msg {
-            Message::Request(req) => {
-                if connection.handle_shutdown(&req).map_err(|e| e.to_string())? {
-                    return Ok(0);
-                }
-                let resp = request(&world, req);
-                connection.sender.send(resp.into()).map_err(|e| e.to_string())?;
+            Message::Request(req) if shut_down => {
+                let message = format!("the server is shut down: `{}` is not handled; only `exit` is", req.method);
+                send(Response::new_err(req.id, ErrorCode::InvalidRequest as i32, message).into())?;
             }
-            Message::Notification(n) if n.method == "exit" => return Ok(1),
-            Message::Notification(n) if n.method == transport::INVALID => {
-                // A body that was not a message; answer its id if it had one.
-                if let Some(id) = n.params.get("id").and_then(|id| serde_json::from_value(id.clone()).ok()) {
-                    let message = n.params.get("message").and_then(|m| m.as_str()).unwrap_or("invalid message");
-                    let resp = Response::new_err(id, ErrorCode::InvalidRequest as i32, message.to_string());
-                    connection.sender.send(resp.into()).map_err(|e| e.to_string())?;
-                }
+            Message::Request(req) if req.method == "shutdown" => {
+                shut_down = true;
+                send(Response::new_ok(req.id, ()).into())?;
             }
+            Message::Request(req) => send(request(&world, req).into())?,
+            Message::Notification(n) if n.method == "exit" => return Ok(if shut_down { 0 } else { 1 }),
+            Message::Notification(n) if n.method == transport::INVALID => send(invalid_reply(n))?,
+            Message::Notification(_) if shut_down => {}
             Message::Notification(n) => {
+                if n.method == DidChangeTextDocument::METHOD && inbox.superseded(&n) {
+                    continue;
+                }
                 for publish in notification(&mut world, n) {
                     let n = Notification::new(PublishDiagnostics::METHOD.to_string(), publish);
-                    connection.sender.send(n.into()).map_err(|e| e.to_string())?;
+                    send(n.into())?;
                 }
             }
             Message::Response(_) => {}
@@ -123,6 +139,76 @@ fn serve(connection: &Connection, plugins: &[PathBuf], no_plugins: bool) -> Resu
     }
     // The client went away without `exit`.
     Ok(1)
+}
+
+/// The messages received: those already taken from the channel (to look
+/// ahead of a `didChange`), then the channel.
+struct Inbox<'a> {
+    connection: &'a Connection,
+    queue: VecDeque<Message>,
+}
+
+impl Inbox<'_> {
+    fn next(&mut self) -> Option<Message> {
+        self.queue.pop_front().or_else(|| self.connection.receiver.recv().ok())
+    }
+
+    /// Whether the `didChange` `n` is replaced by a later full change of the
+    /// same document among the messages received so far, with no request, no
+    /// other event of that document and no `exit` in between: then checking
+    /// `n` would be wasted (nothing can observe its text). Takes every message
+    /// waiting in the channel first.
+    fn superseded(&mut self, n: &Notification) -> bool {
+        while let Ok(msg) = self.connection.receiver.try_recv() {
+            self.queue.push_back(msg);
+        }
+        let Some(uri) = document_uri(&n.params) else {
+            return false;
+        };
+        for later in &self.queue {
+            let Message::Notification(later) = later else {
+                // A request may read the document (hover, formatting…).
+                return false;
+            };
+            if document_uri(&later.params) != Some(uri) {
+                // Another document's event, or `initialized`-like chatter.
+                if later.method == "exit" || later.method == transport::INVALID {
+                    return false;
+                }
+                continue;
+            }
+            return later.method == DidChangeTextDocument::METHOD && is_full_change(&later.params);
+        }
+        false
+    }
+}
+
+/// `params.textDocument.uri` of a document event.
+fn document_uri(params: &serde_json::Value) -> Option<&str> {
+    params.get("textDocument")?.get("uri")?.as_str()
+}
+
+/// A `didChange` whose last content change is the whole text (no `range`).
+fn is_full_change(params: &serde_json::Value) -> bool {
+    params
+        .get("contentChanges")
+        .and_then(serde_json::Value::as_array)
+        .and_then(|changes| changes.last())
+        .is_some_and(|c| c.get("range").is_none() && c.get("text").is_some_and(serde_json::Value::is_string))
+}
+
+/// The error reply to a body that was not a message ([`transport::INVALID`]):
+/// to its id, or to `id: null` when it had none that is valid.
+fn invalid_reply(n: Notification) -> Message {
+    let code = n.params.get("code").and_then(serde_json::Value::as_i64).unwrap_or(ErrorCode::InvalidRequest as i64);
+    let message = n.params.get("message").and_then(|m| m.as_str()).unwrap_or("invalid message").to_string();
+    match n.params.get("id").and_then(|id| serde_json::from_value::<lsp_server::RequestId>(id.clone()).ok()) {
+        Some(id) => Response::new_err(id, code as i32, message).into(),
+        None => Message::Notification(Notification::new(
+            transport::RAW.into(),
+            serde_json::json!({"jsonrpc": "2.0", "id": null, "error": {"code": code, "message": message}}),
+        )),
+    }
 }
 
 fn capabilities(encoding: Encoding) -> ServerCapabilities {
@@ -152,7 +238,7 @@ fn request(world: &World, req: Request) -> Response {
         Ok(Ok(value)) => Response::new_ok(id, value),
         Ok(Err((code, message))) => Response::new_err(id, code as i32, message),
         Err(panic) => {
-            eprintln!("tvl lsp: internal error in {method}: {}", panic_message(&panic));
+            log!("tvl lsp: internal error in {method}: {}", panic_message(&panic));
             Response::new_err(id, ErrorCode::InternalError as i32, format!("tvl lsp: internal error in {method}"))
         }
     }
@@ -189,11 +275,11 @@ fn notification(world: &mut World, n: Notification) -> Vec<PublishDiagnosticsPar
     match catch_unwind(AssertUnwindSafe(|| document_event(world, n))) {
         Ok(Ok(out)) => out,
         Ok(Err(e)) => {
-            eprintln!("tvl lsp: {method}: {e}");
+            log!("tvl lsp: {method}: {e}");
             Vec::new()
         }
         Err(panic) => {
-            eprintln!("tvl lsp: internal error in {method}: {}", panic_message(&panic));
+            log!("tvl lsp: internal error in {method}: {}", panic_message(&panic));
             Vec::new()
         }
     }

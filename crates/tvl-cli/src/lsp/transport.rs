@@ -8,13 +8,22 @@
 //!   impossible to resynchronise: the reader says so on standard error and
 //!   stops, and the server ends as on end of input (exit status 1).
 //! - A body that is not a JSON-RPC message is reported on standard error and
-//!   skipped; if it carries an `id`, the server answers that id with an error
-//!   (through the notification [`INVALID`], which only this reader sends).
+//!   skipped, and answered with an error as JSON-RPC 2.0 asks (through the
+//!   notification [`INVALID`], which only this reader sends): `-32700` (parse
+//!   error) for a body that is not JSON, `-32600` (invalid request) otherwise,
+//!   to the message's `id` when it has a valid one and to `id: null` when the
+//!   id is missing or invalid (neither an integer nor a string: `null`, a
+//!   fraction, an object, a number out of range).
+//!
+//! Nothing here writes to standard error directly: lines go through
+//! [`log`](super::log), which cannot block.
 
 use std::io::{self, BufRead, Read, Write};
 use std::thread::JoinHandle;
 
 use lsp_server::{Connection, Message, Notification};
+
+use super::log::log;
 
 /// Longest header line accepted, bytes.
 pub const MAX_HEADER_LINE: u64 = 8 << 10;
@@ -26,6 +35,14 @@ pub const MAX_MESSAGE: usize = 64 << 20;
 /// The method of the notification the reader sends to the server for a body
 /// that is not a message: `{"id": …, "message": "…"}`.
 pub const INVALID: &str = "$/tvl/invalidMessage";
+
+/// The method of a notification from the server to the writer whose params
+/// are a whole JSON-RPC object, written as they are (an error reply to
+/// `id: null`, which `lsp_server::Response` cannot express).
+pub const RAW: &str = "$/tvl/raw";
+
+/// JSON-RPC 2.0's code for a body that is not JSON.
+pub const PARSE_ERROR: i32 = -32700;
 
 /// A connection over standard input and output, and the writer thread (join it
 /// after dropping the connection). The reader thread is left to end with the
@@ -39,7 +56,13 @@ pub fn stdio() -> (Connection, JoinHandle<io::Result<()>>) {
             let stdout = io::stdout();
             let mut out = stdout.lock();
             for msg in from_server {
-                msg.write(&mut out)?;
+                match msg {
+                    Message::Notification(n) if n.method == RAW => {
+                        let body = serde_json::to_string(&n.params)?;
+                        write!(out, "Content-Length: {}\r\n\r\n{body}", body.len())?;
+                    }
+                    msg => msg.write(&mut out)?,
+                }
                 out.flush()?;
             }
             Ok(())
@@ -55,14 +78,11 @@ pub fn stdio() -> (Connection, JoinHandle<io::Result<()>>) {
                     Ok(Some(body)) => body,
                     Ok(None) => break,
                     Err(e) => {
-                        eprintln!("tvl lsp: {e}; the input cannot be read further");
+                        log!("tvl lsp: {e}; the input cannot be read further");
                         break;
                     }
                 };
-                let msg = match serde_json::from_slice::<Message>(&body) {
-                    Ok(msg) => msg,
-                    Err(e) => invalid(&body, &e),
-                };
+                let msg = parse(&body);
                 let exit = matches!(&msg, Message::Notification(n) if n.method == "exit");
                 if to_server.send(msg).is_err() || exit {
                     break;
@@ -73,16 +93,45 @@ pub fn stdio() -> (Connection, JoinHandle<io::Result<()>>) {
     (server, writer)
 }
 
-/// The [`INVALID`] notification for a body that is not a message.
-fn invalid(body: &[u8], e: &serde_json::Error) -> Message {
-    let id = serde_json::from_slice::<serde_json::Value>(body)
-        .ok()
-        .and_then(|v| v.get("id").cloned())
-        .filter(|id| id.is_i64() || id.is_string());
-    let shown: String = String::from_utf8_lossy(&body[..body.len().min(200)]).into_owned();
-    eprintln!("tvl lsp: skipped a message that is not JSON-RPC ({e}): {shown}");
-    let message = format!("not a JSON-RPC message: {e}");
-    Message::Notification(Notification::new(INVALID.into(), serde_json::json!({ "id": id, "message": message })))
+/// A body as a message, or as the [`INVALID`] notification that says why it
+/// is not one.
+fn parse(body: &[u8]) -> Message {
+    let value = match serde_json::from_slice::<serde_json::Value>(body) {
+        Ok(value) => value,
+        Err(e) => return invalid(body, serde_json::Value::Null, PARSE_ERROR, format!("not JSON: {e}")),
+    };
+    let id = value.get("id").cloned();
+    let valid_id = id.as_ref().filter(|id| serde_json::from_value::<lsp_server::RequestId>((*id).clone()).is_ok());
+    if let (Some(id), None) = (&id, valid_id) {
+        let message = format!("the id {} is neither an integer nor a string", short(id.to_string().as_bytes()));
+        return invalid(body, serde_json::Value::Null, lsp_server::ErrorCode::InvalidRequest as i32, message);
+    }
+    let reply_to = valid_id.cloned().unwrap_or(serde_json::Value::Null);
+    match serde_json::from_value::<Message>(value) {
+        Ok(msg) => msg,
+        Err(e) => invalid(
+            body,
+            reply_to,
+            lsp_server::ErrorCode::InvalidRequest as i32,
+            format!("not a JSON-RPC message: {e}"),
+        ),
+    }
+}
+
+/// The [`INVALID`] notification for a body that is not a message: the error
+/// to answer, and to which id (`null` when it had no valid one).
+fn invalid(body: &[u8], id: serde_json::Value, code: i32, message: String) -> Message {
+    log!("tvl lsp: skipped a message that is not JSON-RPC ({message}): {}", short(body));
+    Message::Notification(Notification::new(
+        INVALID.into(),
+        serde_json::json!({ "id": id, "code": code, "message": message }),
+    ))
+}
+
+/// The start of a body, for the log: at most 200 bytes, control characters
+/// escaped.
+fn short(body: &[u8]) -> String {
+    String::from_utf8_lossy(&body[..body.len().min(200)]).escape_debug().to_string()
 }
 
 /// One message body; `None` at the end of the input.

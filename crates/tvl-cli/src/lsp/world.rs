@@ -8,6 +8,7 @@ use lsp_types::Uri;
 use tvl_parser::{check_in, Checked, Plugins, Registry};
 
 use super::line_index::{Encoding, LineIndex};
+use super::log::log;
 use crate::plugins;
 
 /// Why plugin statements are not loaded unless the client asks.
@@ -40,7 +41,7 @@ impl World {
         if load_plugins {
             for p in extra {
                 if let Err(e) = plugins::load_into(p, &mut registry, false) {
-                    eprintln!("tvl lsp: cannot load plugin `{}`: {e}", p.display());
+                    log!("tvl lsp: cannot load plugin `{}`: {e}", p.display());
                 }
             }
         }

@@ -106,11 +106,53 @@ pub fn items_at(doc: &Document, offset: usize) -> Vec<CompletionItem> {
             )],
             _ => Vec::new(),
         },
+        "profile" => profile(&edit, &line, index, typed, &given),
         "tvl" | "track" | "plugin" | "sweep" => Vec::new(),
         kind => match (registry.get(kind), index) {
             (Some(schema), i) if i >= 2 => parameters(&edit, schema, typed, typed_start, &given),
             _ => Vec::new(),
         },
+    }
+}
+
+/// `profile NAME table|law …`: the two forms after the name, then the
+/// parameters of `law` not yet given (a table's `DEPTH=E` points are the
+/// user's own).
+fn profile(edit: &Edit<'_>, line: &LineAt<'_>, index: usize, typed: &str, given: &[&str]) -> Vec<CompletionItem> {
+    const LAW: &[(&str, &str)] = &[
+        ("E_ref", "pressure, required: Young's modulus at the reference mean stress"),
+        ("p_ref", "pressure, default 100 kPa: the reference mean stress"),
+        ("n", "number, default 0.5: the stress exponent"),
+        ("K0", "number, default 0.5: the earth pressure coefficient at rest"),
+        ("axle", "force, default 0: a static load spread like the track's `spread`"),
+        ("E_min", "pressure, default 0: the lower bound of E"),
+    ];
+    match index {
+        2 => vec![
+            edit.item(
+                "table",
+                CompletionItemKind::KEYWORD,
+                Some("`DEPTH=E` points, linear between them".into()),
+                None,
+                None,
+            ),
+            edit.item(
+                "law",
+                CompletionItemKind::KEYWORD,
+                Some("E from the confining stress: `E_ref=… n=…`".into()),
+                None,
+                None,
+            ),
+        ],
+        i if i >= 3 && line.tokens.get(2).is_some_and(|t| t.text == "law") && !typed.contains('=') => LAW
+            .iter()
+            .filter(|(k, _)| !given.contains(k))
+            .map(|(k, doc)| {
+                let insert = format!("{k}=");
+                edit.item_with(k, &insert, edit.span, CompletionItemKind::PROPERTY, Some(doc.to_string()), None, None)
+            })
+            .collect(),
+        _ => Vec::new(),
     }
 }
 
@@ -180,6 +222,7 @@ fn line_start(edit: &Edit<'_>, registry: &Registry, in_track: bool) -> Vec<Compl
             ("compare", "insertion loss of tracks against a reference"),
             ("transfer", "floor velocity level to room sound level, per band"),
             ("limit", "a room noise limit in dB(A), e.g. `limit 32dBA transfer=NAME`"),
+            ("profile", "Young's modulus against depth, for a layer's `E=NAME`: `profile NAME table …` or `law …`"),
         ]
     };
     let mut items: Vec<CompletionItem> = keywords

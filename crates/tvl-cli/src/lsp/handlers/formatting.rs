@@ -3,6 +3,7 @@
 
 use lsp_types::{DocumentFormattingParams, Range, TextEdit};
 
+use crate::lsp::log::log;
 use crate::lsp::world::World;
 
 pub fn formatting(world: &World, params: DocumentFormattingParams) -> Option<Vec<TextEdit>> {
@@ -14,7 +15,7 @@ pub fn formatting(world: &World, params: DocumentFormattingParams) -> Option<Vec
             Some(vec![TextEdit::new(whole, out)])
         }
         Err(errors) => {
-            eprintln!(
+            log!(
                 "tvl lsp: not formatting {}: {} syntax error{}",
                 params.text_document.uri.as_str(),
                 errors.len(),

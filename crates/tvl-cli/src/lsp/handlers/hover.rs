@@ -57,6 +57,13 @@ pub fn hover(world: &World, params: HoverParams) -> Option<Hover> {
                 (_, "against") => keyword("against"),
                 _ => track_facts(doc, text),
             },
+            "profile" => match (index, text) {
+                (0, _) => keyword("profile"),
+                (2, "table") => Some(PROFILE_TABLE.into()),
+                (2, "law") => Some(PROFILE_LAW.into()),
+                (i, _) if i >= 3 => profile_param(text),
+                _ => None,
+            },
             "bands" | "tvl" | "plugin" | "sweep" | "transfer" | "limit" | "spectrum" | "roughness" | "cost"
             | "choose" => match index {
                 0 => keyword(first),
@@ -93,12 +100,41 @@ fn keyword(word: &str) -> Option<String> {
         "roughness" => "`roughness COMPONENT wheel_mass=… contact=… 20Hz=…dB …` — a roughness spectrum (dB re 1 µm) turned into a contact force",
         "cost" => "`cost COMPONENT per_m=…` or `per_m3=… width=…` — the component's cost, for `tvl optimize`",
         "choose" => "`choose COMPONENT.PARAM V1 V2 …` — alternatives that `tvl optimize` searches exhaustively",
+        "profile" => "`profile NAME table DEPTH=E …` or `profile NAME law E_ref=… [p_ref=…] [n=…] [K0=…] [axle=…] [E_min=…]` — Young's modulus against depth below the track's `spread` (the paper's §3.1, Fig. 3), for a layer's `E=NAME`; at the top level, names unique",
         _ => return None,
     };
     Some(text.to_string())
 }
 
-/// The paper's element equation of a built-in kind (SPEC §2.2).
+const PROFILE_TABLE: &str = "**`table`** — `DEPTH=E` points (depth ≥ 0 below the `spread`, strictly increasing; E > 0): linear between points, constant beyond the first and the last";
+
+const PROFILE_LAW: &str = "**`law`** — the confining-stress law E = max(`E_min`, `E_ref`·(p/`p_ref`)^`n`), p = σ_v(1 + 2`K0`)/3, σ_v the self-weight of the layers above + `axle`/A(z)";
+
+/// A parameter of `profile NAME law …` (or a `DEPTH=E` point of a table).
+fn profile_param(token: &str) -> Option<String> {
+    let (key, value) = token.split_once('=').unwrap_or((token, ""));
+    let (doc, dim) = match key {
+        "E_ref" => ("Young's modulus at the reference mean stress `p_ref`; required", Dimension::PRESSURE),
+        "p_ref" => ("reference mean stress; default 100 kPa", Dimension::PRESSURE),
+        "n" => ("stress exponent (0: constant E); default 0.5, range [0, ∞)", Dimension::NONE),
+        "K0" => ("earth pressure coefficient at rest; default 0.5, range [0, ∞)", Dimension::NONE),
+        "axle" => ("static load Q spread like the track's `spread`: σ_v += Q/A(z); default 0", Dimension::FORCE),
+        "E_min" => ("lower bound of E; default 0", Dimension::PRESSURE),
+        _ => {
+            // `0.5m=160MPa`: a point of a table.
+            let depth = quantity_line(key, Dimension::LENGTH)?;
+            let e = quantity_line(value, Dimension::PRESSURE).unwrap_or_default();
+            return Some(format!("**table point**: E at a depth below the `spread`\n\ndepth {depth}\n\nE {e}"));
+        }
+    };
+    let mut out = format!("**`{key}`** — {doc}");
+    if let Some(v) = quantity_line(value, dim) {
+        write!(out, "\n\n{v}").ok();
+    }
+    Some(out)
+}
+
+/// The paper's element equation of a built-in kind (docs/model.md, "Element stiffnesses").
 fn equation(kind: &str) -> Option<&'static str> {
     Some(match kind {
         "mass" => "adds −mω² to the diagonal of its node",
