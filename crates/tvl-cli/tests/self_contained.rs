@@ -57,8 +57,8 @@ fn tracked(root: &Path) -> Vec<PathBuf> {
     files
 }
 
-/// Whether `word` stands in `text` as a word of its own: upper-case `SPEC`
-/// inside an identifier (`KindSpec`, `SPECIAL`) is not a citation.
+/// Whether `word` stands in `text` as a word of its own: the capitals of a
+/// citation inside an identifier (`KindSpec`, `SPECIAL`) are not one.
 fn find_word(text: &[u8], word: &[u8]) -> Option<usize> {
     let is_word = |b: u8| b.is_ascii_alphanumeric() || b == b'_';
     let alphabetic = word.iter().all(u8::is_ascii_alphabetic);
