@@ -36,6 +36,35 @@ pub struct DampingArgs {
     /// Also draw the curve (apparent damping against cov) as SVG to this file.
     #[arg(long, value_name = "PATH.svg")]
     pub plot: Option<PathBuf>,
+    /// `table`: a readable summary; `json`: every point, for tools (the
+    /// shape of docs/schema/damping.schema.json).
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    Table,
+    Json,
+}
+
+/// `--format json` (docs/outputs.md).
+#[derive(serde::Serialize)]
+struct JsonDamping {
+    schema_version: u32,
+    subsystems: usize,
+    seed: u64,
+    material_damping: f64,
+    points: Vec<JsonPoint>,
+    plot: Option<String>,
+}
+
+#[derive(serde::Serialize)]
+struct JsonPoint {
+    cov: f64,
+    half_power_damping: f64,
+    least_squares_damping: f64,
+    resonance_ratio: f64,
 }
 
 /// One point of the curve.
@@ -139,6 +168,32 @@ fn run_inner(args: &DampingArgs) -> Result<String, String> {
     let mut points = Vec::with_capacity(covs.len());
     for &cov in &covs {
         points.push(point(args.subsystems, cov, args.seed, damp).map_err(|e| format!("cov {cov}: {e}"))?);
+    }
+    if args.format == Format::Json {
+        if let Some(path) = &args.plot {
+            let title = format!("Apparent damping, {} random paths (seed {})", args.subsystems, args.seed);
+            let svg = render(&points, damp, &title).map_err(|e| format!("drawing the figure: {e}"))?;
+            std::fs::write(path, svg).map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
+        }
+        let json = JsonDamping {
+            schema_version: 1,
+            subsystems: args.subsystems,
+            seed: args.seed,
+            material_damping: damp,
+            points: points
+                .iter()
+                .map(|p| JsonPoint {
+                    cov: p.cov,
+                    half_power_damping: p.half_power,
+                    least_squares_damping: p.least_squares,
+                    resonance_ratio: p.resonance_ratio,
+                })
+                .collect(),
+            plot: args.plot.as_ref().map(|p| p.display().to_string()),
+        };
+        let mut out = serde_json::to_string(&json).map_err(|e| format!("writing JSON: {e}"))?;
+        out.push('\n');
+        return Ok(out);
     }
     let mut out = String::new();
     let _ = writeln!(

@@ -96,7 +96,7 @@ enum Command {
     ///
     /// Exit status: 0 on success, 2 on a usage or I/O error.
     #[command(
-        after_help = "Examples:\n  tvl damping --subsystems 1000 --cov 30%\n  tvl damping --subsystems 1000 --cov 0.05..0.5 --steps 10 --plot fig4d.svg"
+        after_help = "Examples:\n  tvl damping --subsystems 1000 --cov 30%\n  tvl damping --subsystems 1000 --cov 0.05..0.5 --steps 10 --plot fig4d.svg\n  tvl damping --cov 0.05..0.5 --format json"
     )]
     Damping(damping::DampingArgs),
     /// Search every combination of the file's `choose` alternatives for the
