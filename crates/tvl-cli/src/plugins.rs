@@ -393,7 +393,10 @@ pub mod worker {
         Ok(())
     }
 
-    fn get_plugin(r: &mut dyn Read) -> io::Result<(String, String, Vec<KindMeta>)> {
+    /// A plugin as a worker describes it: name, version, kinds.
+    type Described = (String, String, Vec<KindMeta>);
+
+    fn get_plugin(r: &mut dyn Read) -> io::Result<Described> {
         let name = get_str(r)?;
         let version = get_str(r)?;
         let n = get_len(r)?;
@@ -642,7 +645,7 @@ pub mod worker {
         let stdin = BufWriter::new(child.stdin.take().expect("piped"));
         let stdout = BufReader::new(child.stdout.take().expect("piped"));
         let mut pipe = Pipe { child, stdin, stdout, dead: None };
-        let first = (|| -> io::Result<Result<(String, String, Vec<KindMeta>), String>> {
+        let first = (|| -> io::Result<Result<Described, String>> {
             match get_u8(&mut pipe.stdout)? {
                 0 => Ok(Ok(get_plugin(&mut pipe.stdout)?)),
                 _ => Ok(Err(get_str(&mut pipe.stdout)?)),
