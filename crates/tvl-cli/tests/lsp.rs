@@ -635,3 +635,35 @@ fn profile_in_hover_and_completion() {
     assert!(text.contains("`E_ref`") && text.contains("1e8 Pa"), "{text}");
     assert_eq!(s.stop(), 0);
 }
+
+/// Before `initialize` a request is answered ServerNotInitialized (-32002);
+/// a malformed message between `initialize` and `initialized` is answered and
+/// does not end the session; a second `initialize` is InvalidRequest.
+#[test]
+fn the_handshake_tolerates_what_comes_around_it() {
+    let mut input = Vec::new();
+    for body in [
+        r#"{"jsonrpc":"2.0","id":"early","method":"textDocument/hover","params":{}}"#,
+        r#"{"jsonrpc":"2.0","id":{"bad":1},"method":"textDocument/hover"}"#,
+        r#"{"jsonrpc":"2.0","id":1,"method":"initialize","params":{"capabilities":{}}}"#,
+        "{not json",
+        r#"{"jsonrpc":"2.0","method":"initialized","params":{}}"#,
+        r#"{"jsonrpc":"2.0","id":2,"method":"initialize","params":{"capabilities":{}}}"#,
+        r#"{"jsonrpc":"2.0","id":3,"method":"shutdown"}"#,
+        r#"{"jsonrpc":"2.0","method":"exit"}"#,
+    ] {
+        input.extend(frame(body));
+    }
+    let (code, out, err) = raw_session(&input);
+    assert_eq!(code, Some(0), "{err}");
+    let replies = replies(&out);
+    let by_id =
+        |id: Value| replies.iter().find(|r| r["id"] == id).unwrap_or_else(|| panic!("no reply to {id}: {replies:#?}"));
+    assert_eq!(by_id(json!("early"))["error"]["code"], -32002);
+    assert!(by_id(json!(1))["result"]["capabilities"].is_object());
+    assert_eq!(by_id(json!(2))["error"]["code"], -32600);
+    assert!(by_id(json!(3))["result"].is_null());
+    let nulls: Vec<i64> =
+        replies.iter().filter(|r| r["id"].is_null()).map(|r| r["error"]["code"].as_i64().unwrap()).collect();
+    assert_eq!(nulls, [-32600, -32700], "{replies:#?}");
+}

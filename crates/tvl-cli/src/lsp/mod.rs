@@ -78,7 +78,10 @@ pub fn run(_args: &LspArgs, plugins: &[PathBuf], no_plugins: bool) -> u8 {
 }
 
 fn serve(connection: &Connection, plugins: &[PathBuf], no_plugins: bool) -> Result<u8, String> {
-    let (id, params) = connection.initialize_start().map_err(|e| e.to_string())?;
+    let Some((id, params)) = handshake(connection)? else {
+        // `exit` before `initialize`.
+        return Ok(1);
+    };
     let params: InitializeParams =
         serde_json::from_value(params).map_err(|e| format!("bad initialize request: {e}"))?;
     let utf8 = params
@@ -100,7 +103,10 @@ fn serve(connection: &Connection, plugins: &[PathBuf], no_plugins: bool) -> Resu
         server_info: Some(ServerInfo { name: "tvl".into(), version: Some(env!("CARGO_PKG_VERSION").into()) }),
     };
     let result = serde_json::to_value(result).map_err(|e| e.to_string())?;
-    connection.initialize_finish(id, result).map_err(|e| e.to_string())?;
+    // `initialized` is not waited for: it is a notification like others (and
+    // lsp-server's initialize_finish would end the session on any other
+    // message in its place, a malformed one included).
+    connection.sender.send(Response::new_ok(id, result).into()).map_err(|e| e.to_string())?;
     log!(
         "tvl lsp: ready (positions in {}, plugins {})",
         if utf8 { "UTF-8" } else { "UTF-16" },
@@ -114,7 +120,12 @@ fn serve(connection: &Connection, plugins: &[PathBuf], no_plugins: bool) -> Resu
     while let Some(msg) = inbox.next() {
         match msg {
             Message::Request(req) if shut_down => {
-                let message = format!("the server is shut down: `{}` is not handled; only `exit` is", req.method);
+                let message =
+                    format!("the server is shut down: `{}` is not handled; only `exit` is", short(&req.method));
+                send(Response::new_err(req.id, ErrorCode::InvalidRequest as i32, message).into())?;
+            }
+            Message::Request(req) if req.method == "initialize" => {
+                let message = "the server is already initialized: `initialize` is sent once".to_string();
                 send(Response::new_err(req.id, ErrorCode::InvalidRequest as i32, message).into())?;
             }
             Message::Request(req) if req.method == "shutdown" => {
@@ -139,6 +150,35 @@ fn serve(connection: &Connection, plugins: &[PathBuf], no_plugins: bool) -> Resu
     }
     // The client went away without `exit`.
     Ok(1)
+}
+
+/// Wait for `initialize`: its id and params, or `None` on `exit`. Requests
+/// before it are answered ServerNotInitialized, malformed messages as always
+/// ([`invalid_reply`]); other notifications are dropped, as LSP asks.
+fn handshake(connection: &Connection) -> Result<Option<(lsp_server::RequestId, serde_json::Value)>, String> {
+    let send = |msg: Message| connection.sender.send(msg).map_err(|e| e.to_string());
+    for msg in &connection.receiver {
+        match msg {
+            Message::Request(req) if req.method == "initialize" => return Ok(Some((req.id, req.params))),
+            Message::Request(req) => {
+                let message = format!("the server is not initialized: `{}` before `initialize`", short(&req.method));
+                send(Response::new_err(req.id, ErrorCode::ServerNotInitialized as i32, message).into())?;
+            }
+            Message::Notification(n) if n.method == "exit" => return Ok(None),
+            Message::Notification(n) if n.method == transport::INVALID => send(invalid_reply(n))?,
+            Message::Notification(_) | Message::Response(_) => {}
+        }
+    }
+    Err("the client went away before `initialize`".into())
+}
+
+/// A method name as quoted back in an error: at most 100 characters.
+fn short(method: &str) -> String {
+    let mut s: String = method.chars().take(100).collect();
+    if s.len() < method.len() {
+        s.push('…');
+    }
+    s
 }
 
 /// The messages received: those already taken from the channel (to look
