@@ -203,7 +203,8 @@ pub fn contact_force(r: f64, omega: f64, alpha_track: Complex64, wheel_mass: f64
 /// F_unit)). A roughness needs the full spectra of `sol` (`None` when it was
 /// solved for bands only): at every grid frequency the contact force from the
 /// track's driving-point receptance α_track = U_node / F_load, then the band
-/// RMS of that force and of |v_floor| · F / |F_load|.
+/// RMS of that force and of |v_floor| · F / |F_load| (each point weighted by
+/// its share of the band, as every band value).
 pub fn excited(model: &Model, e: &Excitation, sol: &TrackSolution) -> Option<Excited> {
     let track = &model.tracks[e.track];
     let load = &track.loads[e.load];
@@ -226,17 +227,17 @@ pub fn excited(model: &Model, e: &Excitation, sol: &TrackSolution) -> Option<Exc
             for (k, &n) in numbers.iter().enumerate() {
                 let r = e.kind.at(n)?;
                 let (mut f2, mut v2) = (0.0, 0.0);
-                let range = sol.bands.layout.points[k].clone();
-                let count = range.len() as f64;
-                for i in range {
+                let layout = &sol.bands.layout;
+                let points = layout.cells[k].points.clone();
+                for (i, w) in points.zip(&layout.weights[k]) {
                     let omega = std::f64::consts::TAU * sol.frequency_hz[i];
                     let force = contact_force(r, omega, u[i] / f_load, *wheel_mass, *contact);
-                    f2 += force * force;
+                    f2 += w * force * force;
                     let v = sol.floor.velocity[i].norm() * force / f_load.norm();
-                    v2 += v * v;
+                    v2 += w * v * v;
                 }
-                fs.push((f2 / count).sqrt());
-                vs.push((v2 / count).sqrt());
+                fs.push(f2.sqrt());
+                vs.push(v2.sqrt());
             }
             (fs, vs)
         }

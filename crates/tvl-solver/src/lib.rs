@@ -33,9 +33,9 @@ pub use element::{DynamicStiffness, Element, ElementError, ExternalElement, Rod}
 pub use error::SolveError;
 pub use plan::{Assembled, Floor, FrequencyResult, PlacedElement, Plan, Work};
 pub use solution::{
-    compare, solve_model, solve_model_floor, solve_model_with, solve_track, solve_track_floor, solve_track_with,
-    ComparisonBands, ComparisonSolution, FloorSpectra, ModelSolution, NodeSolution, SolveOptions, TrackBands,
-    TrackSolution,
+    applied_load, compare, insertion_loss_db, solve_model, solve_model_floor, solve_model_with, solve_track,
+    solve_track_floor, solve_track_with, ComparisonBands, ComparisonSolution, FloorSpectra, ModelSolution,
+    NodeSolution, SolveOptions, TrackBands, TrackSolution,
 };
 pub use spreading::Geometry;
 pub use streaming::solve_model_bands;

@@ -82,6 +82,9 @@ pub struct TrackSolution {
     pub frequency_hz: Vec<f64>,
     /// A_t, m².
     pub footprint_area_m2: f64,
+    /// The magnitude of the track's applied load ([`applied_load`]), N: an
+    /// insertion loss compares responses per newton of it.
+    pub applied_load_n: f64,
     /// Nodes 0 (top) … N (the rock floor).
     pub nodes: Vec<NodeSolution>,
     pub floor: FloorSpectra,
@@ -119,6 +122,32 @@ pub struct ComparisonSolution {
 pub struct ModelSolution {
     pub tracks: Vec<TrackSolution>,
     pub comparisons: Vec<ComparisonSolution>,
+}
+
+/// Loads cancel when their resultant is below this share of the sum of
+/// their magnitudes.
+const CANCELLING_LOADS: f64 = 1e-9;
+
+/// The applied load of a track, N: the magnitude of the resultant of its load
+/// phasors, |Σₖ Fₖ e^{iφₖ}| (for one load its amplitude; for loads in phase
+/// their sum). Where the loads cancel — a resultant below 1e-9 of Σₖ|Fₖ|, as
+/// for a pair +1 kN/−1 kN — it is Σₖ|Fₖ| instead, so that a self-equilibrated
+/// excitation still has a scale. Scaling every load of a track by a factor c
+/// (any sign or phase) scales this by |c|, and every response by the same.
+pub fn applied_load(track: &Track) -> f64 {
+    let (mut re, mut im, mut sum) = (0.0, 0.0, 0.0);
+    for l in &track.loads {
+        let (a, b) = l.complex();
+        re += a;
+        im += b;
+        sum += l.amplitude.abs();
+    }
+    let resultant = re.hypot(im);
+    if resultant > CANCELLING_LOADS * sum {
+        resultant
+    } else {
+        sum
+    }
 }
 
 /// Solves one track over its grid with the default options.
@@ -189,6 +218,7 @@ fn solve_track_keeping(track: &Track, options: SolveOptions, displacements: bool
         source: track.source,
         frequency_hz,
         footprint_area_m2: plan.footprint(),
+        applied_load_n: applied_load(track),
         nodes,
         floor,
         bands,
@@ -294,7 +324,15 @@ fn solve_model_keeping(model: &Model, options: SolveOptions, displacements: bool
     Ok(ModelSolution { tracks, comparisons })
 }
 
-/// Insertion loss of `tracks[c.track]` against `tracks[c.reference]`.
+/// 20 lg((x_R / P_R) / (x_T / P_T)), dB: the insertion loss of a response
+/// x_T under applied load P_T against x_R under P_R (eq. 8 of the paper
+/// compares transfer functions, so the loads as written drop out).
+pub fn insertion_loss_db(x_r: f64, p_r: f64, x_t: f64, p_t: f64) -> f64 {
+    20.0 * ((x_r / p_r) / (x_t / p_t)).log10()
+}
+
+/// Insertion loss of `tracks[c.track]` against `tracks[c.reference]`, per
+/// newton of each track's applied load ([`applied_load`]).
 pub fn compare(tracks: &[TrackSolution], c: &Comparison) -> Result<ComparisonSolution, SolveError> {
     let invalid = |message: String| SolveError::InvalidModel { track: String::new(), message };
     let t = tracks.get(c.track).ok_or_else(|| invalid(format!("comparison names track {}", c.track)))?;
@@ -304,12 +342,15 @@ pub fn compare(tracks: &[TrackSolution], c: &Comparison) -> Result<ComparisonSol
     if !same_grid {
         return Err(SolveError::GridMismatch { track: t.name.clone(), reference: r.name.clone(), source: c.source });
     }
+    // Transfer functions: each track's response per newton of its applied load.
+    let (pr, pt) = (r.applied_load_n, t.applied_load_n);
     let il = |x: &[Complex64], y: &[Complex64]| -> Vec<f64> {
-        x.iter().zip(y).map(|(xr, xt)| 20.0 * (xr.norm() / xt.norm()).log10()).collect()
+        x.iter().zip(y).map(|(xr, xt)| insertion_loss_db(xr.norm(), pr, xt.norm(), pt)).collect()
     };
     let layout = t.bands.layout.clone();
-    let band_il =
-        |rr: &[f64], rt: &[f64]| -> Vec<f64> { rr.iter().zip(rt).map(|(a, b)| 20.0 * (a / b).log10()).collect() };
+    let band_il = |rr: &[f64], rt: &[f64]| -> Vec<f64> {
+        rr.iter().zip(rt).map(|(&a, &b)| insertion_loss_db(a, pr, b, pt)).collect()
+    };
     let (r_force, r_acc) = if r.bands.layout == layout {
         (r.bands.floor_force_rms.clone(), r.bands.floor_acceleration_rms.clone())
     } else {

@@ -1,6 +1,7 @@
 //! Band values without spectra: every frequency of the grid is solved (so a
 //! singular frequency is still found), but each result is folded into the
-//! sums of |F|², |v|², |a|² of its third-octave band and dropped. Memory is
+//! weighted sums of |F|², |v|², |a|² of its third-octave band (or bands: a
+//! cell across a band edge counts in both, by its share of each) and dropped. Memory is
 //! independent of the grid size — a 10^6-point table needs no more than a
 //! 491-point one. This is what `tvl solve --format table` and `--bands` use.
 
@@ -9,12 +10,12 @@ use std::f64::consts::TAU;
 
 use tvl_parser::ir::{Bands, Model, Track};
 
-use crate::bands::{level_db, BandLayout, FORCE_REFERENCE, VELOCITY_REFERENCE};
+use crate::bands::{level_db, BandCells, BandLayout, FORCE_REFERENCE, VELOCITY_REFERENCE};
 use crate::error::SolveError;
 use crate::plan::Plan;
 use crate::solution::{
-    ComparisonBands, ComparisonSolution, FloorSpectra, ModelSolution, NodeSolution, SolveOptions, TrackBands,
-    TrackSolution,
+    applied_load, insertion_loss_db, ComparisonBands, ComparisonSolution, FloorSpectra, ModelSolution, NodeSolution,
+    SolveOptions, TrackBands, TrackSolution,
 };
 use crate::sweep::RESEED_POINTS;
 
@@ -22,54 +23,40 @@ use crate::sweep::RESEED_POINTS;
 /// so chunking does not change the fast path's phasor seeds).
 const CHUNK: usize = 16 * RESEED_POINTS;
 
-/// The grid index range of band `n`: lower ≤ f < upper.
-fn band_indices(track: &Track, n: i32) -> std::ops::Range<usize> {
-    let (lo, hi) = Bands::edges(n);
+/// Weighted sums Σ wᵢ|F|², Σ wᵢ|v|², Σ wᵢ|a|² per band, in `numbers` order
+/// (the weights of [`BandLayout`]: each band's sum is its mean energy).
+type Sums = Vec<[f64; 3]>;
+
+/// The lean layout of bands `numbers` (ascending, consecutive or not) on the
+/// track's grid, or the empty-band error.
+fn layout_of(track: &Track, numbers: &[i32]) -> Result<Vec<BandCells>, SolveError> {
     let len = track.grid.len();
-    let first = partition(len, |i| track.grid.frequency(i) < lo);
-    let end = partition(len, |i| track.grid.frequency(i) < hi);
-    first..end.max(first)
-}
-
-/// The first index in 0..len where `below` turns false (it is monotone).
-fn partition(len: usize, below: impl Fn(usize) -> bool) -> usize {
-    let (mut lo, mut hi) = (0, len);
-    while lo < hi {
-        let mid = lo + (hi - lo) / 2;
-        if below(mid) {
-            lo = mid + 1;
-        } else {
-            hi = mid;
-        }
-    }
-    lo
-}
-
-/// Sums of |F|², |v|², |a|² and the point count per band, in `numbers` order.
-type Sums = Vec<[f64; 4]>;
-
-fn band_sums(track: &Track, numbers: &[i32], threads: usize) -> Result<Sums, SolveError> {
-    let plan = Plan::new(track)?;
-    let len = track.grid.len();
-    let ranges: Vec<std::ops::Range<usize>> = numbers.iter().map(|&n| band_indices(track, n)).collect();
-    for (k, r) in ranges.iter().enumerate() {
-        if r.is_empty() {
-            let band = numbers[k];
-            return Err(SolveError::EmptyBand {
+    let mut cells = Vec::with_capacity(numbers.len());
+    for &n in numbers {
+        let one = Bands { first: n, last: n };
+        let layout =
+            BandLayout::lean(&one, |i| track.grid.frequency(i), len, true).map_err(|band| SolveError::EmptyBand {
                 track: track.name.clone(),
                 band,
                 nominal_hz: Bands::nominal(band),
                 source: track.source,
-            });
-        }
+            })?;
+        cells.extend(layout.cells);
     }
+    Ok(cells)
+}
+
+fn band_sums(track: &Track, numbers: &[i32], threads: usize) -> Result<Sums, SolveError> {
+    let plan = Plan::new(track)?;
+    let len = track.grid.len();
+    let cells = layout_of(track, numbers)?;
     let d_omega =
         if len > 1 { TAU * (track.grid.frequency(len - 1) - track.grid.frequency(0)) / (len - 1) as f64 } else { 0.0 };
     // Contiguous parts of whole chunks, one per thread.
     let chunks = len.div_ceil(CHUNK);
     let per = chunks.div_ceil(threads.max(1)).max(1);
     let part = |c0: usize, c1: usize| -> Result<Sums, SolveError> {
-        let mut sums = vec![[0.0; 4]; numbers.len()];
+        let mut sums = vec![[0.0; 3]; numbers.len()];
         let mut work = plan.sweep_work();
         let mut hz = Vec::with_capacity(CHUNK);
         for c in c0..c1 {
@@ -77,22 +64,30 @@ fn band_sums(track: &Track, numbers: &[i32], threads: usize) -> Result<Sums, Sol
             let end = (start + CHUNK).min(len);
             hz.clear();
             hz.extend((start..end).map(|i| track.grid.frequency(i)));
-            // Bands are in ascending order and do not overlap: a cursor finds
-            // the band of each point (if any) in amortised constant time.
+            // A point's neighbours from the chunk when they are in it.
+            let hz_ref = &hz;
+            let f = |i: usize| if (start..end).contains(&i) { hz_ref[i - start] } else { track.grid.frequency(i) };
+            // Bands are in ascending order and each overlaps only its
+            // neighbours' edge cells: a cursor finds the bands of each point
+            // (if any) in amortised constant time.
             let mut k = 0;
-            plan.sweep_with_step::<false>(&hz, d_omega, &mut work, |b| {
+            plan.sweep_with_step::<false>(hz_ref, d_omega, &mut work, |b| {
                 for l in 0..b.len {
                     let i = start + b.first + l;
-                    while k < ranges.len() && ranges[k].end <= i {
+                    while k < cells.len() && cells[k].points.end <= i {
                         k += 1;
                     }
-                    if k < ranges.len() && ranges[k].contains(&i) {
-                        let f = b.floor(l);
-                        let s = &mut sums[k];
-                        s[0] += f.force.norm_sqr();
-                        s[1] += f.velocity.norm_sqr();
-                        s[2] += f.acceleration.norm_sqr();
-                        s[3] += 1.0;
+                    let mut j = k;
+                    while j < cells.len() && cells[j].points.start <= i {
+                        if cells[j].points.contains(&i) {
+                            let w = cells[j].weight(f, len, i);
+                            let x = b.floor(l);
+                            let s = &mut sums[j];
+                            s[0] += w * x.force.norm_sqr();
+                            s[1] += w * x.velocity.norm_sqr();
+                            s[2] += w * x.acceleration.norm_sqr();
+                        }
+                        j += 1;
                     }
                 }
             })?;
@@ -114,10 +109,10 @@ fn band_sums(track: &Track, numbers: &[i32], threads: usize) -> Result<Sums, Sol
         })
     };
     // The error at the lowest frequency wins: parts are in grid order.
-    let mut total = vec![[0.0; 4]; numbers.len()];
+    let mut total = vec![[0.0; 3]; numbers.len()];
     for p in parts {
         for (t, s) in total.iter_mut().zip(p?) {
-            for q in 0..4 {
+            for q in 0..3 {
                 t[q] += s[q];
             }
         }
@@ -141,8 +136,7 @@ pub fn solve_model_bands(model: &Model, options: SolveOptions) -> Result<ModelSo
     for (t, numbers) in model.tracks.iter().zip(&needed) {
         let numbers: Vec<i32> = numbers.iter().copied().collect();
         let sums = band_sums(t, &numbers, threads)?;
-        let values: Vec<[f64; 3]> =
-            sums.iter().map(|s| [(s[0] / s[3]).sqrt(), (s[1] / s[3]).sqrt(), (s[2] / s[3]).sqrt()]).collect();
+        let values: Vec<[f64; 3]> = sums.iter().map(|s| [s[0].sqrt(), s[1].sqrt(), s[2].sqrt()]).collect();
         let own: Vec<i32> = t.bands.numbers().collect();
         let pick = |q: usize| -> Vec<f64> {
             own.iter().map(|n| values[numbers.binary_search(n).expect("own bands are needed")][q]).collect()
@@ -150,16 +144,15 @@ pub fn solve_model_bands(model: &Model, options: SolveOptions) -> Result<ModelSo
         let (force, velocity, acceleration) = (pick(0), pick(1), pick(2));
         let plan = Plan::new(t)?;
         let geometry = plan.geometry();
-        let layout = BandLayout {
-            number: own.clone(),
-            nominal_hz: own.iter().map(|&n| Bands::nominal(n)).collect(),
-            points: own.iter().map(|&n| band_indices(t, n)).collect(),
-        };
+        let layout = BandLayout::lean(&t.bands, |i| t.grid.frequency(i), t.grid.len(), true).map_err(|band| {
+            SolveError::EmptyBand { track: t.name.clone(), band, nominal_hz: Bands::nominal(band), source: t.source }
+        })?;
         tracks.push(TrackSolution {
             name: t.name.clone(),
             source: t.source,
             frequency_hz: Vec::new(),
             footprint_area_m2: plan.footprint(),
+            applied_load_n: applied_load(t),
             nodes: plan
                 .node_names()
                 .iter()
@@ -197,7 +190,8 @@ pub fn solve_model_bands(model: &Model, options: SolveOptions) -> Result<ModelSo
         let (rn, rv) = &rms[c.reference];
         let reference = |n: &i32| rv[rn.binary_search(n).expect("compared bands are needed")];
         let numbers = &ts.bands.layout.number;
-        let il = |a: f64, b: f64| 20.0 * (a / b).log10();
+        let (pr, pt) = (tracks[c.reference].applied_load_n, ts.applied_load_n);
+        let il = |a: f64, b: f64| insertion_loss_db(a, pr, b, pt);
         comparisons.push(ComparisonSolution {
             track: c.track,
             reference: c.reference,

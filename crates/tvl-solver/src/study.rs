@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use tvl_parser::ir::{Comparison, Model, Sweep};
 
 use crate::error::SolveError;
-use crate::solution::{solve_track_floor, SolveOptions, TrackSolution};
+use crate::solution::{insertion_loss_db, solve_track_floor, SolveOptions, TrackSolution};
 
 /// Band results of one sweep.
 #[derive(Debug, Clone, PartialEq)]
@@ -118,7 +118,8 @@ pub fn solve_sweep(
     Ok(out)
 }
 
-/// Band IL_F and IL_a of `t` against `r` on `t`'s bands (as [`crate::compare`] does).
+/// Band IL_F and IL_a of `t` against `r` on `t`'s bands, per newton of each
+/// track's applied load (as [`crate::compare`] does).
 fn band_insertion_loss(t: &TrackSolution, r: &TrackSolution) -> (Vec<f64>, Vec<f64>) {
     let layout = &t.bands.layout;
     let (rf, ra) = if r.bands.layout == *layout {
@@ -126,7 +127,8 @@ fn band_insertion_loss(t: &TrackSolution, r: &TrackSolution) -> (Vec<f64>, Vec<f
     } else {
         (layout.rms(&r.floor.force), layout.rms(&r.floor.acceleration))
     };
-    let il = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| 20.0 * (x / y).log10()).collect();
+    let (pr, pt) = (r.applied_load_n, t.applied_load_n);
+    let il = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(&x, &y)| insertion_loss_db(x, pr, y, pt)).collect();
     (il(&rf, &t.bands.floor_force_rms), il(&ra, &t.bands.floor_acceleration_rms))
 }
 

@@ -47,11 +47,13 @@ fn roughness_to_force_matches_the_mass_on_a_spring() {
     for (b, &n) in numbers.iter().enumerate() {
         let r = 1e-6 * 10f64.powf(levels(b) / 20.0);
         let (lo, hi) = Bands::edges(n);
-        let (mut f2, mut v2, mut count) = (0.0, 0.0, 0.0);
-        // The grid 10, 10.5, … Hz, independently of the solver's band layout.
+        let (mut f2, mut v2) = (0.0, 0.0);
+        // The grid 10, 10.5, … Hz, independently of the solver's band layout:
+        // each point weighs its 0.5 Hz cell's share of the band.
         for i in 0..=980 {
             let f = 10.0 + 0.5 * i as f64;
-            if !(lo <= f && f < hi) {
+            let share = ((f + 0.25).min(hi) - (f - 0.25).max(lo)).max(0.0) / (hi - lo);
+            if share == 0.0 {
                 continue;
             }
             let w = TAU * f;
@@ -61,11 +63,10 @@ fn roughness_to_force_matches_the_mass_on_a_spring() {
             let force = r / alpha.norm();
             // The pad passes k*·U into the rigid floor; v = F_floor / (ρ C A).
             let v = (ks * alpha_t * force).norm() / rho_c_a;
-            f2 += force * force;
-            v2 += v * v;
-            count += 1.0;
+            f2 += share * force * force;
+            v2 += share * v * v;
         }
-        let (f_rms, v_rms) = ((f2 / count).sqrt(), (v2 / count).sqrt());
+        let (f_rms, v_rms) = (f2.sqrt(), v2.sqrt());
         assert!((x.force_rms[b] / f_rms - 1.0).abs() < 1e-9, "band {n}: {} vs {f_rms}", x.force_rms[b]);
         assert!((x.velocity_rms[b] / v_rms - 1.0).abs() < 1e-9, "band {n}: {} vs {v_rms}", x.velocity_rms[b]);
     }

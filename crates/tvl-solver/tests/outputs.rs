@@ -215,8 +215,9 @@ fn sweep_matches_scalar_and_threads_do_not_matter() {
     }
 }
 
-/// Band values are the RMS of |x| over lo ≤ f < hi; levels are dB re 1 N and
-/// re 1e-9 m/s.
+/// Band values are the root of the band's mean energy, each point weighted by
+/// its cell's share of the band; the points of a band are lo ≤ f < hi; levels
+/// are dB re 1 N and re 1e-9 m/s.
 #[test]
 fn band_levels_are_rms_over_the_band() {
     let mut track = table1(true);
@@ -229,9 +230,11 @@ fn band_levels_are_rms_over_the_band() {
     );
     for (k, n) in (13..=25).enumerate() {
         let (lo, hi) = Bands::edges(n);
-        let inside: Vec<usize> =
-            (0..s.frequency_hz.len()).filter(|&i| lo <= s.frequency_hz[i] && s.frequency_hz[i] < hi).collect();
-        let rms = |x: &[Complex64]| (inside.iter().map(|&i| x[i].norm_sqr()).sum::<f64>() / inside.len() as f64).sqrt();
+        // Each point weighs its 0.5 Hz cell's share of the band.
+        let share = |f: f64| ((f + 0.25).min(hi) - (f - 0.25).max(lo)).max(0.0) / (hi - lo);
+        let rms = |x: &[Complex64]| {
+            (0..s.frequency_hz.len()).map(|i| share(s.frequency_hz[i]) * x[i].norm_sqr()).sum::<f64>().sqrt()
+        };
         assert!(close(b.floor_velocity_db[k], 20.0 * (rms(&s.floor.velocity) / 1e-9).log10(), 1e-12));
         assert!(close(b.floor_force_db[k], 20.0 * rms(&s.floor.force).log10(), 1e-12));
         assert!(close(b.floor_acceleration_rms[k], rms(&s.floor.acceleration), 1e-12));
