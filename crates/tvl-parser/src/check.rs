@@ -331,6 +331,9 @@ fn lower(tree: &SyntaxTree, registry: &Registry, cx: &mut Cx) -> Option<ir::Mode
                         ),
                     );
                 }
+                if ok {
+                    different_excitation(&tracks[ti], &tracks[r], t, reference, cx);
+                }
                 comparisons.push(ir::Comparison { track: ti, reference: r, source });
             }
         }
@@ -340,6 +343,79 @@ fn lower(tree: &SyntaxTree, registry: &Registry, cx: &mut Cx) -> Option<ir::Mode
     let costs = levels::lower_costs(&track_blocks, ok.then_some(&tracks[..]), cx);
     let choices = levels::lower_choices(&track_blocks, registry, ok.then_some(&tracks[..]), cx);
     ok.then_some(ir::Model { tracks, comparisons, sweeps, transfers, limit, excitations, costs, choices })
+}
+
+/// The loads of a track summed per node, by node name (nodes whose loads
+/// cancel left out), in the order the nodes are first loaded.
+fn loads_by_node(track: &ir::Track) -> Vec<(&str, (f64, f64))> {
+    let mut out: Vec<(&str, (f64, f64))> = Vec::new();
+    for l in &track.loads {
+        let name = track.nodes[l.node].as_str();
+        let (re, im) = l.complex();
+        match out.iter_mut().find(|(n, _)| *n == name) {
+            Some((_, q)) => *q = (q.0 + re, q.1 + im),
+            None => out.push((name, (re, im))),
+        }
+    }
+    let total: f64 = track.loads.iter().map(|l| l.amplitude.abs()).sum();
+    out.retain(|(_, q)| q.0.hypot(q.1) > 1e-12 * total);
+    out
+}
+
+/// `compare T against R` divides each track's responses by its applied load,
+/// so loads that differ only by a factor compare transfer functions of one
+/// excitation. Loads at different nodes, or whose amplitudes and phases are not
+/// in the same proportion at every node, make the IL compare different
+/// excitations: a `tvl::warning::different_excitation`.
+fn different_excitation(t: &ir::Track, r: &ir::Track, t_id: &Ident, r_id: &Ident, cx: &mut Cx) {
+    let (qt, qr) = (loads_by_node(t), loads_by_node(r));
+    let names = |q: &[(&str, (f64, f64))]| -> String {
+        let mut v: Vec<&str> = q.iter().map(|(n, _)| *n).collect();
+        v.sort_unstable();
+        v.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+    };
+    let (nt, nr) = (names(&qt), names(&qr));
+    let what = if nt != nr {
+        format!("`{}` is loaded at {nt}, `{}` at {nr}", t_id.text, r_id.text)
+    } else {
+        // Q_T = c·Q_R at every node, c from the first node.
+        let at = |q: &[(&str, (f64, f64))], n: &str| q.iter().find(|(m, _)| *m == n).map_or((0.0, 0.0), |x| x.1);
+        let (a, b) = (qt[0].1, at(&qr, qt[0].0));
+        let d = b.0 * b.0 + b.1 * b.1;
+        let c = ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d);
+        let scale = qt.iter().map(|(_, q)| q.0.hypot(q.1)).fold(0.0, f64::max);
+        let same = qt.iter().all(|(n, q)| {
+            let p = at(&qr, n);
+            let (re, im) = (c.0 * p.0 - c.1 * p.1, c.0 * p.1 + c.1 * p.0);
+            (q.0 - re).hypot(q.1 - im) <= 1e-9 * scale
+        });
+        if same {
+            return;
+        }
+        format!(
+            "`{}` and `{}` are loaded at the same nodes ({nt}) but not in the same proportions",
+            t_id.text, r_id.text
+        )
+    };
+    let mut d = Diagnostic::new(
+        Code::WarnDifferentExcitation,
+        t_id.span,
+        format!("{what}: the insertion loss compares different excitations"),
+    )
+    .with_label("compared here")
+    .with_help(
+        "an insertion loss is the ratio of two tracks' transfer functions from one excitation; each track's \
+         responses are divided by its applied load, so only the loads' nodes and proportions matter: load both \
+         tracks at the same nodes with the same relative amplitudes and phases",
+    );
+    for (track, label) in [(t, "this track's loads"), (r, "the reference's loads")] {
+        if let Some(l) = track.loads.first() {
+            if let Some(&span) = cx.sources.get(l.source.0 as usize) {
+                d = d.with_related(span, label);
+            }
+        }
+    }
+    cx.push(d);
 }
 
 fn placeholder_track() -> ir::Track {
@@ -1162,6 +1238,9 @@ fn check_bands_cover(grid: &Grid, bands: &Bands, span: Span, grid_span: Option<S
             i >= f.len() || f[i] >= hi
         })
         .collect();
+    if empty.is_empty() {
+        partial_bands(&f, bands, span, grid_span, cx);
+    }
     let message = match empty.as_slice() {
         [] => return true,
         [n] => {
@@ -1187,6 +1266,49 @@ fn check_bands_cover(grid: &Grid, bands: &Bands, span: Span, grid_span: Option<S
     }
     cx.push(d);
     false
+}
+
+/// A band the grid covers only in part (a 10 Hz band on a grid from 10 Hz)
+/// is a `tvl::warning::partial_band`: its value is the mean over the covered
+/// part. One warning names every such band; a file-level statement shared by
+/// several tracks is warned about once.
+fn partial_bands(f: &[f64], bands: &Bands, span: Span, grid_span: Option<Span>, cx: &mut Cx) {
+    let (Some(&first), Some(&last)) = (f.first(), f.last()) else {
+        return;
+    };
+    let partial: Vec<i32> = bands
+        .numbers()
+        .filter(|&n| {
+            let (lo, hi) = Bands::edges(n);
+            first > lo * (1.0 + 1e-9) || last < hi * (1.0 - 1e-9)
+        })
+        .collect();
+    let describe = |n: i32| {
+        let (lo, hi) = Bands::edges(n);
+        format!("{} Hz ({:.2}–{:.2} Hz)", short(Bands::nominal(n)), lo, hi)
+    };
+    let message = match partial.as_slice() {
+        [] => return,
+        [n] => format!("the frequency grid covers only part of the {} band", describe(*n)),
+        many => format!(
+            "the frequency grid covers only part of the {} bands",
+            many.iter().map(|&n| describe(n)).collect::<Vec<_>>().join(" and ")
+        ),
+    };
+    if cx.diags.iter().any(|d| d.code == Code::WarnPartialBand && d.span == span && d.message == message) {
+        return;
+    }
+    let mut d =
+        Diagnostic::new(Code::WarnPartialBand, span, message).with_label("band beyond the grid").with_help(format!(
+            "the grid runs {}–{} Hz; a band's value is then the mean over the part the grid covers, not the whole \
+             band: extend the `frequency` grid over the band, or narrow the `bands` range",
+            short(first),
+            short(last)
+        ));
+    if let Some(g) = grid_span.filter(|g| *g != span) {
+        d = d.with_related(g, "the grid");
+    }
+    cx.push(d);
 }
 
 // ---------------------------------------------------------------------------

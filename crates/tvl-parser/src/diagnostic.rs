@@ -66,10 +66,16 @@ pub enum Code {
     WarnNearlyMassless,
     /// A plugin component that was not checked because plugins were not loaded.
     WarnPluginNotLoaded,
+    /// A band the frequency grid covers only in part: its value is the mean
+    /// over the covered part.
+    WarnPartialBand,
+    /// Two compared tracks excited at different nodes or by loads of a
+    /// different shape: the insertion loss compares different excitations.
+    WarnDifferentExcitation,
 }
 
 impl Code {
-    pub const ALL: [Code; 18] = [
+    pub const ALL: [Code; 20] = [
         Code::Syntax,
         Code::Unit,
         Code::Dimension,
@@ -88,6 +94,8 @@ impl Code {
         Code::WarnHighDamping,
         Code::WarnNearlyMassless,
         Code::WarnPluginNotLoaded,
+        Code::WarnPartialBand,
+        Code::WarnDifferentExcitation,
     ];
 
     pub fn as_str(&self) -> &'static str {
@@ -110,6 +118,8 @@ impl Code {
             Code::WarnHighDamping => "tvl::warning::high_damping",
             Code::WarnNearlyMassless => "tvl::warning::nearly_massless",
             Code::WarnPluginNotLoaded => "tvl::warning::plugin_not_loaded",
+            Code::WarnPartialBand => "tvl::warning::partial_band",
+            Code::WarnDifferentExcitation => "tvl::warning::different_excitation",
         }
     }
 

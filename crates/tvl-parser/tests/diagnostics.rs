@@ -83,3 +83,42 @@ fn examples_check_clean() {
     }
     assert!(n >= 4, "expected the paper's examples, found {n}");
 }
+
+/// Loads that differ only by one factor (amplitude, sign or phase) excite the
+/// same way: the IL divides each track by its applied load, and no
+/// `tvl::warning::different_excitation` is given. The same file with the
+/// second track's sleeper load at another phase is warned about.
+#[test]
+fn proportional_loads_compare_one_excitation() {
+    let text = |phase: &str| {
+        format!(
+            "track r {{
+  mass_spring axle mass=1500kg k=395GN/m damp=10%
+  mass sleeper mass=300kg
+  spread angle=26.6deg length=2.6m width=0.3m
+  layer ballast thickness=0.6m rho=1800kg/m3 E=150MPa damp=15%
+  rock floor rho=2700kg/m3 cp=5000m/s
+  load axle 1kN
+  load sleeper 500N phase=30deg
+}}
+track t {{
+  mass_spring axle mass=1500kg k=395GN/m damp=10%
+  mass sleeper mass=300kg
+  spread angle=26.6deg length=2.6m width=0.3m
+  layer ballast thickness=0.6m rho=1800kg/m3 E=150MPa damp=15%
+  rock floor rho=2700kg/m3 cp=5000m/s
+  load sleeper -1kN phase={phase}
+  load axle -2kN phase=10deg
+}}
+compare t against r
+"
+        )
+    };
+    let codes = |phase: &str| -> Vec<&'static str> {
+        let checked = tvl_parser::check(&text(phase), &Registry::builtin(), Plugins::Unsupported);
+        assert!(!checked.has_errors());
+        checked.diagnostics.iter().map(|d| d.code.as_str()).collect()
+    };
+    assert_eq!(codes("40deg"), Vec::<&str>::new());
+    assert_eq!(codes("50deg"), ["tvl::warning::different_excitation"]);
+}
