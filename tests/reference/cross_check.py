@@ -13,7 +13,9 @@ Every number tvl reports is compared:
 
 * complex vectors (node displacements, floor force, velocity, acceleration):
   max|tvl − ref| / max|ref| ≤ 1e-9 per vector;
-* dB values (band levels, IL per frequency and per band): |tvl − ref| ≤ 1e-9 dB;
+* dB values (band levels, IL per frequency and per band): |tvl − ref| ≤ 1e-9 dB
+  (band values: the band's mean energy, each grid point weighted by its cell
+  clipped at the band edges; IL: per newton of each track's applied load);
 * node names exactly; depths, areas, footprint and the frequency grid within
   1e-12 (relative to max(1, |ref|)); band labels exactly.
 
@@ -1067,6 +1069,67 @@ compare with_mat against no_mat
             },
         ],
         "comparisons": [{"tracks": ["with_mat"], "reference": "no_mat"}],
+    },
+)
+
+
+# 18. Loads of different amplitude and phase but one shape (the IL compares
+#     transfer functions, per newton of each track's applied load), a force
+#     pair whose resultant is not its sum, and a log grid that covers the
+#     10 Hz and 315 Hz bands only in part (their value: the mean over the
+#     covered part).
+_S_TOP = [
+    ms("axle", mass=1500.0, k=395e9, damp=0.10),
+    mass("sleeper", 300.0),
+    spread(angle=26.6 * DEG, length=2.6, width=0.3),
+    layer("ballast", thickness=0.6, rho=2100.0, E=180e6, damp=0.15),
+]
+model(
+    "scaled_loads_partial_bands",
+    """
+frequency 10Hz..300Hz points=150 log
+bands third-octave 10Hz..315Hz
+track reference {
+  mass_spring axle mass=1500kg k=395GN/m damp=10%
+  mass sleeper mass=300kg
+  spread angle=26.6deg length=2.6m width=0.3m
+  layer ballast thickness=0.6m rho=2100kg/m3 E=180MPa damp=15%
+  rock floor rho=2700kg/m3 cp=5000m/s
+  load axle 2kN
+  load sleeper -600N phase=20deg
+}
+track with_mat {
+  mass_spring axle mass=1500kg k=395GN/m damp=10%
+  mass sleeper mass=300kg
+  spread angle=26.6deg length=2.6m width=0.3m
+  layer ballast thickness=0.6m rho=2100kg/m3 E=180MPa damp=15%
+  mat mat thickness=40mm rho=10kg/m3 s=20MN/m3 damp=15%
+  rock floor rho=2700kg/m3 cp=5000m/s
+  load axle 500N phase=45deg
+  load sleeper -150N phase=65deg
+}
+compare with_mat against reference
+""",
+    {
+        "frequency": {"lo": 10.0, "hi": 300.0, "points": 150, "log": True},
+        "bands": [10.0, 315.0],
+        "tracks": [
+            {
+                "name": "reference",
+                "items": _S_TOP + [rock("floor", rho=2700.0, cp=5000.0)],
+                "loads": [load("axle", 2000.0), load("sleeper", -600.0, 20 * DEG)],
+            },
+            {
+                "name": "with_mat",
+                "items": _S_TOP
+                + [
+                    mat("mat", thickness=0.04, rho=10.0, s=20e6, damp=0.15),
+                    rock("floor", rho=2700.0, cp=5000.0),
+                ],
+                "loads": [load("axle", 500.0, 45 * DEG), load("sleeper", -150.0, 65 * DEG)],
+            },
+        ],
+        "comparisons": [{"tracks": ["with_mat"], "reference": "reference"}],
     },
 )
 

@@ -98,12 +98,29 @@ def bands_of(range_hz) -> list[int]:
 
 
 def band_rms(f: np.ndarray, x: np.ndarray, n: int) -> float:
+    """Root of the band's mean energy, (1/(f_u - f_l)) * integral |x|^2 df over
+    the part of the band the grid covers: each grid point stands for its cell,
+    from the midpoint with its lower neighbour to the midpoint with its upper
+    one (the end cells end at the grid's ends), clipped at the band edges."""
     centre = 10.0 ** (n / 10.0)
     lo, hi = centre * 10.0 ** (-1.0 / 20.0), centre * 10.0 ** (1.0 / 20.0)
     inside = (f >= lo) & (f < hi)
     if not inside.any():
         raise ValueError(f"band {nominal(n)} Hz holds no grid point")
-    return float(np.sqrt(np.mean(np.abs(x[inside]) ** 2)))
+    mid = 0.5 * (f[1:] + f[:-1])
+    left = np.concatenate(([f[0]], mid))
+    right = np.concatenate((mid, [f[-1]]))
+    share = np.clip(np.minimum(right, hi) - np.maximum(left, lo), 0.0, None)
+    return float(np.sqrt(np.sum(share * np.abs(x) ** 2) / np.sum(share)))
+
+
+def applied_load(loads) -> float:
+    """The magnitude of the resultant of the load phasors; where the loads
+    cancel (below 1e-9 of the sum of their magnitudes), that sum."""
+    phasors = [float(ld["amplitude"]) * np.exp(1j * float(ld.get("phase", 0.0))) for ld in loads]
+    resultant = abs(sum(phasors))
+    total = sum(abs(p) for p in phasors)
+    return resultant if resultant > 1e-9 * total else total
 
 
 # --------------------------------------------------------------------------
@@ -334,6 +351,7 @@ def solve_track(track: dict, grid_spec: dict, bands_range) -> dict:
             "floor_force_db": [20.0 * math.log10(band_rms(f, F, n) / F_REF) for n in ns],
         },
         "_bands_n": ns,
+        "_load": applied_load(track["loads"]),
     }
     return out
 
@@ -355,8 +373,9 @@ def solve_model(model: dict) -> dict:
             f = T["frequency_hz"]
             if len(f) != len(R["frequency_hz"]) or np.max(np.abs(f - R["frequency_hz"])) > 0:
                 raise ValueError("compared tracks must share a grid")
-            FR, FT = R["floor"]["force_n"], T["floor"]["force_n"]
-            aR, aT = R["floor"]["acceleration_m_s2"], T["floor"]["acceleration_m_s2"]
+            # Transfer functions: each track's responses per newton of its applied load.
+            FR, FT = R["floor"]["force_n"] / R["_load"], T["floor"]["force_n"] / T["_load"]
+            aR, aT = R["floor"]["acceleration_m_s2"] / R["_load"], T["floor"]["acceleration_m_s2"] / T["_load"]
             ns = T["_bands_n"]
             comparisons.append(
                 {
@@ -394,4 +413,5 @@ if __name__ == "__main__":  # solve a JSON model given on the command line
 
     for t in res["tracks"]:
         t.pop("_bands_n", None)
+        t.pop("_load", None)
     json.dump(res, sys.stdout, default=enc)
