@@ -146,3 +146,29 @@ compare t against r
         }
     }
 }
+
+/// How far the old band value — the plain mean of |X|² over a band's points —
+/// is from the band energy on the examples' grids (docs/model.md quotes it):
+/// table1's 600-point log grid, and table2-rail's 1 Hz linear grid.
+#[test]
+fn plain_mean_against_band_energy_on_the_examples() {
+    for (name, lo, hi) in [("table1.tvl", 0.2, 0.35), ("table2-rail.tvl", 0.15, 0.35)] {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples").join(name);
+        let c = check(&std::fs::read_to_string(path).unwrap(), &Registry::builtin(), Plugins::Unsupported);
+        let model = c.model.unwrap();
+        let s = solve_model_floor(&model, SolveOptions::threads(1)).unwrap();
+        let mut worst = 0.0f64;
+        for t in &s.tracks {
+            for (k, r) in t.bands.layout.points.iter().enumerate() {
+                for (x, band) in
+                    [(&t.floor.force, &t.bands.floor_force_rms), (&t.floor.velocity, &t.bands.floor_velocity_rms)]
+                {
+                    let plain = x[r.clone()].iter().map(|z| z.norm_sqr()).sum::<f64>() / r.len() as f64;
+                    worst = worst.max((10.0 * (plain / (band[k] * band[k])).log10()).abs());
+                }
+            }
+        }
+        println!("{name}: plain mean against band energy, up to {worst:.3} dB");
+        assert!((lo..hi).contains(&worst), "{name}: {worst}");
+    }
+}
