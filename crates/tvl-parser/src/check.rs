@@ -1736,6 +1736,18 @@ fn lower_track(
         );
         ok = false;
     }
+    if ok && !loads.is_empty() && loads.iter().all(|l| l.amplitude == 0.0) {
+        let span = cx.sources[loads[0].source.0 as usize];
+        cx.push(
+            Diagnostic::new(Code::Structure, span, format!("every load of track `{track_name}` is zero"))
+                .with_label("zero force")
+                .with_help(
+                    "every response would be zero and every insertion loss undefined: give the load an amplitude, \
+                     e.g. `load axle 1kN`",
+                ),
+        );
+        ok = false;
+    }
     let _ = node_spans;
     let track = ir::Track {
         name: track_name.to_string(),
