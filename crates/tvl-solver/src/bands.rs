@@ -71,13 +71,6 @@ pub fn covered(n: i32, first: f64, last: f64) -> (f64, f64) {
     (lo.max(first), hi.min(last))
 }
 
-/// Whether the grid from `first` to `last` Hz covers only part of band `n`
-/// (to a relative 1e-9 at the edges).
-pub fn is_partial(n: i32, first: f64, last: f64) -> bool {
-    let (lo, hi) = Bands::edges(n);
-    first > lo * (1.0 + 1e-9) || last < hi * (1.0 - 1e-9)
-}
-
 /// One band on a grid: the points whose cells reach into it and their weights.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BandCells {

@@ -62,11 +62,11 @@ pub struct FloorSpectra {
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrackBands {
     pub layout: BandLayout,
-    /// Band RMS of |F_floor|, N.
+    /// Band value of |F_floor| (the root of its mean energy over the band), N.
     pub floor_force_rms: Vec<f64>,
-    /// Band RMS of |v_t|, m/s.
+    /// Band value of |v_t|, m/s.
     pub floor_velocity_rms: Vec<f64>,
-    /// Band RMS of |a_t|, m/s².
+    /// Band value of |a_t|, m/s².
     pub floor_acceleration_rms: Vec<f64>,
     /// Force level, dB re 1 N.
     pub floor_force_db: Vec<f64>,
@@ -95,9 +95,10 @@ pub struct TrackSolution {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ComparisonBands {
     pub layout: BandLayout,
-    /// 20 lg(bandRMS|F_R| / bandRMS|F_T|), dB.
+    /// 20 lg((F_b,R / P_R) / (F_b,T / P_T)), dB: band values per newton of
+    /// each track's applied load ([`applied_load`]).
     pub il_force_db: Vec<f64>,
-    /// 20 lg(bandRMS|a_R| / bandRMS|a_T|), dB.
+    /// 20 lg((a_b,R / P_R) / (a_b,T / P_T)), dB.
     pub il_acceleration_db: Vec<f64>,
 }
 
@@ -109,9 +110,10 @@ pub struct ComparisonSolution {
     /// Index of R.
     pub reference: usize,
     pub source: SourceId,
-    /// IL_F = 20 lg|F_R / F_T| at each frequency, dB.
+    /// IL_F = 20 lg|(F_R / P_R) / (F_T / P_T)| at each frequency, dB (P the
+    /// applied load of each track, [`applied_load`]).
     pub il_force_db: Vec<f64>,
-    /// IL_a = 20 lg|a_R / a_T| at each frequency, dB.
+    /// IL_a = 20 lg|(a_R / P_R) / (a_T / P_T)| at each frequency, dB.
     pub il_acceleration_db: Vec<f64>,
     /// On T's bands.
     pub bands: ComparisonBands,
