@@ -71,6 +71,12 @@ pub enum Code {
     WarnPluginNotLoaded,
     /// A `choose` that lists one value (or one alternative) twice.
     WarnDuplicateChoice,
+    /// A band the frequency grid covers only in part: its value is the mean
+    /// over the covered part.
+    WarnPartialBand,
+    /// Two compared tracks excited at different nodes or by loads of a
+    /// different shape: the insertion loss compares different excitations.
+    WarnDifferentExcitation,
 }
 
 impl Code {
@@ -95,6 +101,8 @@ impl Code {
         Code::WarnNearlyMassless,
         Code::WarnPluginNotLoaded,
         Code::WarnDuplicateChoice,
+        Code::WarnPartialBand,
+        Code::WarnDifferentExcitation,
     ];
 
     pub fn as_str(&self) -> &'static str {
@@ -119,6 +127,8 @@ impl Code {
             Code::WarnNearlyMassless => "tvl::warning::nearly_massless",
             Code::WarnPluginNotLoaded => "tvl::warning::plugin_not_loaded",
             Code::WarnDuplicateChoice => "tvl::warning::duplicate_choice",
+            Code::WarnPartialBand => "tvl::warning::partial_band",
+            Code::WarnDifferentExcitation => "tvl::warning::different_excitation",
         }
     }
 
