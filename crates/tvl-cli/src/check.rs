@@ -15,6 +15,10 @@ pub struct CheckArgs {
     /// Output format: `human` (rendered diagnostics on stderr) or `json` (on stdout).
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
+    /// Treat warnings as errors: exit with status 1 when any warning is
+    /// reported (for scripts and CI).
+    #[arg(long)]
+    pub deny_warnings: bool,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -26,18 +30,23 @@ pub enum Format {
 pub fn run(args: &CheckArgs, env: &crate::Env) -> u8 {
     let mut io_error = false;
     let mut any_error = false;
+    let mut any_warning = false;
     let mut json = Vec::new();
     for path in &args.files {
         let src = match env.load(path) {
             Ok(s) => s,
             Err(msg) => {
                 eprintln!("tvl: {msg}");
+                if args.format == Format::Json {
+                    json.push(io_diagnostic(path, &msg));
+                }
                 io_error = true;
                 continue;
             }
         };
         let diags = &src.checked.diagnostics;
         any_error |= src.checked.has_errors();
+        any_warning |= diags.iter().any(|d| !d.is_error());
         match args.format {
             Format::Json => json.extend(render::json_all(diags, &src.name, &src.text)),
             Format::Human => {
@@ -78,10 +87,25 @@ pub fn run(args: &CheckArgs, env: &crate::Env) -> u8 {
     }
     if io_error {
         2
-    } else if any_error {
+    } else if any_error || (args.deny_warnings && any_warning) {
         1
     } else {
         0
+    }
+}
+
+/// A file that could not be read, as a JSON diagnostic (`tvl::io`) at its
+/// start, so that a tool reading the JSON sees why nothing was checked.
+fn io_diagnostic(path: &std::path::Path, msg: &str) -> render::JsonDiagnostic {
+    render::JsonDiagnostic {
+        code: "tvl::io".into(),
+        severity: tvl_parser::Severity::Error,
+        message: msg.to_string(),
+        file: path.display().to_string(),
+        line: 1,
+        column: 1,
+        span: render::JsonSpan { offset: 0, length: 0 },
+        help: Some("check the path: the file must exist, be readable and be a regular file".into()),
     }
 }
 

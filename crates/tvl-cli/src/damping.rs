@@ -100,6 +100,13 @@ fn cov_values(cov: &str, steps: usize) -> Result<Vec<f64>, String> {
         None => vec![ratio(cov)?],
     };
     if let Some(v) = values.iter().find(|v| !(0.0..1.0).contains(*v)) {
+        // `--cov 30`: a percentage written without its `%`.
+        if !cov.contains('%') && (1.0..100.0).contains(v) {
+            return Err(format!(
+                "--cov must be in [0, 1), found {v}: a bare number is a fraction; write `{v}%` or `{}` for {v} percent",
+                v / 100.0
+            ));
+        }
         return Err(format!("--cov must be in [0, 1), found {v}"));
     }
     Ok(values)

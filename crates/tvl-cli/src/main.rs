@@ -28,7 +28,13 @@ use tvl_parser::{Plugins, Registry};
 /// wagon–track–tunnel model per frequency and reports floor vibration,
 /// third-octave bands and insertion losses.
 #[derive(Parser, Debug)]
-#[command(name = "tvl", version, about, long_about, after_help = EXAMPLES)]
+#[command(
+    name = "tvl",
+    version,
+    about = "The tvl command: check, solve, plot, fmt, damping, optimize and lsp for .tvl track models",
+    long_about,
+    after_help = EXAMPLES
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -55,14 +61,15 @@ const EXAMPLES: &str = "Examples:
 enum Command {
     /// Parse and validate files; print every problem at once.
     ///
-    /// Exit status: 0 when no errors (warnings allowed), 1 when any error,
-    /// 2 on a usage or I/O error.
+    /// Exit status: 0 when no errors (warnings allowed), 1 when any error (or,
+    /// with --deny-warnings, any warning), 2 on a usage or I/O error.
     #[command(after_help = "Examples:\n  tvl check examples/table1.tvl\n  tvl check --format json examples/*.tvl")]
     Check(check::CheckArgs),
     /// Check, then solve every track and comparison of a file.
     ///
-    /// Exit status: 0 on success, 1 when the file has errors or a system is
-    /// singular, 2 on a usage or I/O error.
+    /// Exit status: 0 on success, 1 when the file has errors (or, with
+    /// --deny-warnings, warnings) or a system is singular, 2 on a usage or I/O
+    /// error.
     #[command(
         after_help = "Examples:\n  tvl solve examples/table1.tvl\n  tvl solve examples/table1.tvl --format csv --quantity acc --output table1.csv\n  tvl solve examples/table2-axle.tvl --format json"
     )]
@@ -104,9 +111,10 @@ enum Command {
     /// cost against room level.
     ///
     /// The search is exhaustive and parallel, at most 10 000 designs (above
-    /// that it refuses). Exit status: 0 on success, 1 when the file has errors,
-    /// a design fails to solve or there are too many designs, 2 on a usage or
-    /// I/O error (or a file without `limit`).
+    /// that it refuses). Exit status: 0 on success, 1 when the file has errors
+    /// (or, with --deny-warnings, warnings), a design fails to solve or there
+    /// are too many designs, 2 on a usage or I/O error (or a file without
+    /// `limit`).
     #[command(
         after_help = "Examples:\n  tvl optimize examples/optimize.tvl\n  tvl optimize examples/optimize.tvl --plot pareto.svg\n  tvl optimize examples/optimize.tvl --format json"
     )]
@@ -161,6 +169,18 @@ impl Env {
             } else {
                 eprintln!("{}: nothing {done}: components of plugin kinds were not loaded", src.name);
             }
+            return Err(1);
+        }
+        Ok(src)
+    }
+
+    /// [`Env::load_model`], and with `--deny-warnings` (`deny`) a file with
+    /// any warning is refused too, with status 1, before anything is done.
+    pub fn load_model_denying(&self, path: &Path, done: &str, deny: bool) -> Result<files::Source, u8> {
+        let src = self.load_model(path, done)?;
+        let n = src.checked.diagnostics.iter().filter(|d| !d.is_error()).count();
+        if deny && n > 0 {
+            eprintln!("{}: {n} warning{} and --deny-warnings; nothing {done}", src.name, if n == 1 { "" } else { "s" });
             return Err(1);
         }
         Ok(src)

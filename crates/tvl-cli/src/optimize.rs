@@ -44,6 +44,10 @@ pub struct OptimizeArgs {
     /// the limit) as SVG to this file.
     #[arg(long, value_name = "PATH.svg")]
     pub plot: Option<PathBuf>,
+    /// Treat warnings as errors: exit with status 1 when any warning is
+    /// reported (for scripts and CI): nothing is searched or written then.
+    #[arg(long)]
+    pub deny_warnings: bool,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -73,7 +77,7 @@ pub fn run(args: &OptimizeArgs, env: &crate::Env) -> u8 {
         eprintln!("tvl: {msg}");
         return 2;
     }
-    let src = match env.load_model(&args.file, "optimized") {
+    let src = match env.load_model_denying(&args.file, "optimized", args.deny_warnings) {
         Ok(s) => s,
         Err(code) => return code,
     };

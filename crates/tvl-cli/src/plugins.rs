@@ -52,6 +52,7 @@ fn schema(kind: &KindInfo) -> KindSchema {
                 min: p.min.is_finite().then_some(Bound { value: p.min, inclusive: !p.min_exclusive }),
                 max: p.max.is_finite().then_some(Bound { value: p.max, inclusive: !p.max_exclusive }),
                 caution: None,
+                typical: None,
                 doc: if p.doc.is_empty() { p.name.clone() } else { p.doc.clone() },
             }
         })

@@ -39,6 +39,10 @@ pub struct SolveArgs {
     /// when the file has no `limit` statement).
     #[arg(long)]
     pub require_limit: bool,
+    /// Treat warnings as errors: exit with status 1 when any warning is
+    /// reported (for scripts and CI): nothing is solved or written then.
+    #[arg(long)]
+    pub deny_warnings: bool,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -89,7 +93,7 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
         eprintln!("tvl: {msg}");
         return 2;
     }
-    let src = match env.load_model(&args.file, "solved") {
+    let src = match env.load_model_denying(&args.file, "solved", args.deny_warnings) {
         Ok(s) => s,
         Err(code) => return code,
     };
@@ -151,7 +155,10 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
             return 1;
         }
     };
-    warn_non_finite(&src, &solution);
+    if warn_non_finite(&src, &solution) && args.deny_warnings {
+        eprintln!("{}: warnings and --deny-warnings: nothing written", src.name);
+        return 1;
+    }
     let limit = tvl_solver::levels::assess_model(model, &solution);
     let excited = tvl_solver::levels::excited_model(model, &solution);
     let result = output::emit(args.output.as_deref(), |w| match args.format {
@@ -161,7 +168,7 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
             if let Some(l) = &limit {
                 write_limit_table(w, model, &solution, l, &excited)?;
             }
-            sweeps::write_table(w, model, &sweeps)
+            sweeps::write_table(w, model, &src.checked.tree, &sweeps)
         }
         Format::Json => write_json(w, &solution, model, &sweeps, limit.as_ref(), &excited),
         Format::Csv if args.bands => {
@@ -201,8 +208,10 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
 
 /// Says on standard error which band levels are not finite numbers: a floor
 /// response that died out below the floating-point range (−∞ dB, `null` in
-/// JSON), or an insertion loss between two such responses (NaN).
-fn warn_non_finite(src: &Source, sol: &tvl_solver::ModelSolution) {
+/// JSON), or an insertion loss between two such responses (NaN). Returns
+/// whether it said anything.
+fn warn_non_finite(src: &Source, sol: &tvl_solver::ModelSolution) -> bool {
+    let mut warned = false;
     // "the 125, 160 Hz bands" where `v` is not finite, if anywhere.
     let bad = |v: &[f64], layout: &tvl_solver::BandLayout| -> Option<String> {
         let bands: Vec<String> =
@@ -212,6 +221,7 @@ fn warn_non_finite(src: &Source, sol: &tvl_solver::ModelSolution) {
     };
     for t in &sol.tracks {
         if let Some(bands) = bad(&t.bands.floor_velocity_db, &t.bands.layout) {
+            warned = true;
             eprintln!(
                 "tvl: {}: warning: track `{}`: the floor velocity is zero or below the floating-point range (−∞ dB) \
                  in {bands}: nothing measurable reaches the floor there",
@@ -221,6 +231,7 @@ fn warn_non_finite(src: &Source, sol: &tvl_solver::ModelSolution) {
     }
     for c in &sol.comparisons {
         if let Some(bands) = bad(&c.bands.il_acceleration_db, &c.bands.layout) {
+            warned = true;
             eprintln!(
                 "tvl: {}: warning: insertion loss of `{}` against `{}` is not a number in {bands}: \
                  a floor response there is below the floating-point range",
@@ -228,6 +239,7 @@ fn warn_non_finite(src: &Source, sol: &tvl_solver::ModelSolution) {
             );
         }
     }
+    warned
 }
 
 /// A solve error as a diagnostic on the statement it names.

@@ -9,6 +9,7 @@ use std::time::{Duration, Instant};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::Serialize;
 use tvl_parser::ir::Model;
+use tvl_parser::syntax::{Item, Stmt, StmtKind, SyntaxTree};
 use tvl_solver::{SolveError, SolveOptions, SweepSolution};
 
 /// Solve every sweep of the model, with a progress bar on standard error when
@@ -104,15 +105,57 @@ fn band(nom: f64) -> String {
 
 /// Per sweep: the band floor velocity levels against each point, and per
 /// comparison the band IL_a against each point.
-pub fn write_table(w: &mut dyn Write, model: &Model, sweeps: &[SweepSolution]) -> io::Result<()> {
+/// The unit each `sweep` statement of track `track` wrote its range in (that
+/// of its first bound, else its second), in statement order: `(text, SI
+/// factor)`, `None` for bare numbers.
+pub fn written_units(tree: &SyntaxTree, track: &str) -> Vec<Option<(String, f64)>> {
+    let Some(block) = tree.items.iter().find_map(|i| match i {
+        Item::Track(b) if b.name.as_ref().is_some_and(|n| n.text == track) => Some(b),
+        _ => None,
+    }) else {
+        return Vec::new();
+    };
+    block
+        .body
+        .iter()
+        .filter_map(|i| match i {
+            Item::Stmt(Stmt { kind: StmtKind::Sweep { range, .. }, .. }) => Some(range),
+            _ => None,
+        })
+        .map(|r| {
+            let u = r.from.unit.as_ref().or(r.to.unit.as_ref())?;
+            let f = tvl_parser::registry::unit_factor(&u.text)?;
+            (f.is_finite() && f != 0.0).then(|| (u.text.clone(), f))
+        })
+        .collect()
+}
+
+/// A table per sweep: the swept values in the unit the file wrote them in.
+pub fn write_table(w: &mut dyn Write, model: &Model, tree: &SyntaxTree, sweeps: &[SweepSolution]) -> io::Result<()> {
     for s in sweeps {
         let track = &model.tracks[s.track].name;
-        let head: String = s.parameters.iter().map(|p| format!("{p:>14}")).collect();
+        let units = written_units(tree, track);
+        let unit = |i: usize| units.get(i).cloned().flatten();
+        let names: Vec<String> = s
+            .parameters
+            .iter()
+            .enumerate()
+            .map(|(i, p)| match unit(i) {
+                Some((u, _)) => format!("{p} ({u})"),
+                None => p.clone(),
+            })
+            .collect();
+        let widths: Vec<usize> = names.iter().map(|n| (n.chars().count() + 1).max(14)).collect();
+        let head: String = names.iter().zip(&widths).map(|(n, &wd)| format!("{n:>wd$}")).collect();
         let bands: String = s.nominal_hz.iter().map(|&n| format!("{:>7}", band(n))).collect();
         let rows = |w: &mut dyn Write, data: &[Vec<f64>]| -> io::Result<()> {
             writeln!(w, "  {head}{bands}")?;
             for (vals, row) in s.values.iter().zip(data) {
-                let v: String = vals.iter().map(|&x| format!("{:>14}", show(x))).collect();
+                let v: String = vals
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &x)| format!("{:>wd$}", show(unit(i).map_or(x, |(_, f)| x / f)), wd = widths[i]))
+                    .collect();
                 let r: String = row.iter().map(|x| format!("{x:>7.1}")).collect();
                 writeln!(w, "  {v}{r}")?;
             }
@@ -121,7 +164,8 @@ pub fn write_table(w: &mut dyn Write, model: &Model, sweeps: &[SweepSolution]) -
         writeln!(w)?;
         writeln!(
             w,
-            "sweep of {track} over {} ({} points, values in SI): floor velocity L_v, dB re 1e-9 m/s, per band (Hz)",
+            "sweep of {track} over {} ({} points, values as the file writes them): floor velocity L_v, dB re \
+             1e-9 m/s, per band (Hz)",
             s.parameters.join(" × "),
             s.values.len()
         )?;

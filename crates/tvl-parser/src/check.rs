@@ -15,6 +15,7 @@ use crate::syntax::{self, Ident, Item, Opt, Quantity, RangeAst, Stmt, StmtKind, 
 use crate::units::{self, Dimension};
 
 mod levels;
+mod plausibility;
 mod profile;
 
 /// The largest frequency grid accepted, in points (SPEC leaves the limit to us;
@@ -86,6 +87,9 @@ pub fn check_in(source: &str, registry: &Registry, plugins: Plugins<'_>, dir: Op
     };
     load_plugins(&tree, &mut registry, plugins, &mut cx);
     let model = lower(&tree, &registry, &mut cx);
+    if let Some(m) = &model {
+        plausibility::derived(m, &tree, &mut cx);
+    }
     diags.append(&mut cx.diags);
     diags.sort_by_key(|d| (d.span.start, d.span.end));
     // A top-level statement is checked once per track that uses it (e.g. the
@@ -460,6 +464,11 @@ fn eval_quantity(
         None => (1.0, None),
         Some(u) => match units::parse_unit(&u.text) {
             Ok(unit) => (unit.factor, Some(unit.dim)),
+            // `mass=2*1250kg`: arithmetic is not part of the language.
+            Err(_) if u.text.starts_with(['*', '/', '+']) && u.text[1..].starts_with(|c: char| c.is_ascii_digit()) => {
+                cx.push(expression(q, n, u, expected));
+                return None;
+            }
             Err(e) => {
                 let start = u.span.start + e.offset.min(u.text.len());
                 let end = (start + e.len.max(1)).min(u.span.end);
@@ -534,6 +543,37 @@ fn eval_quantity(
         return None;
     }
     Some(v)
+}
+
+/// `mass=2*1250kg`: a value is one quantity; the help writes the result
+/// when the rest reads as a number and a unit of the wanted dimension.
+fn expression(q: &Quantity, n: f64, u: &Ident, expected: &ParamType) -> Diagnostic {
+    let op = u.text.chars().next().unwrap_or('*');
+    let rest = &u.text[1..];
+    let split = rest.find(|c: char| !(c.is_ascii_digit() || c == '.')).unwrap_or(rest.len());
+    let (m, unit) = rest.split_at(split);
+    let result = m.parse::<f64>().ok().map(|m| match op {
+        '*' => n * m,
+        '/' => n / m,
+        _ => n + m,
+    });
+    let fits = match (expected, units::parse_unit(unit)) {
+        (ParamType::Quantity(want), Ok(parsed)) => parsed.dim == *want,
+        (_, _) => unit.is_empty(),
+    };
+    let help = match result {
+        Some(r) if r.is_finite() && fits => {
+            format!("work it out and write the one quantity: `{}{unit}`", short(r))
+        }
+        _ => "work it out and write the one quantity, a number and its unit (`2500kg`)".to_string(),
+    };
+    Diagnostic::new(
+        Code::Syntax,
+        q.span,
+        format!("`{}{}` is an expression: a value is a single quantity, a number and its unit", q.number, u.text),
+    )
+    .with_label(format!("`{op}` is not part of a value"))
+    .with_help(help)
 }
 
 /// What a value without a parameter schema is, for help lines: "a load is a
@@ -982,8 +1022,11 @@ fn check_range(p: &ParamSchema, v: f64, value: &Value, cx: &mut Cx) -> bool {
                 Diagnostic::new(c.code, value.span(), format!("`{}={}`: {}", p.name, format_value(v, dim), c.message))
                     .with_label("suspicious value"),
             );
+            // The caution says what is odd about this value; no second warning.
+            return true;
         }
     }
+    plausibility::typical_value(p, v, value, cx);
     true
 }
 
@@ -1359,11 +1402,19 @@ fn lower_track(
                 // A `spread` that stands but did not check has its own error.
                 if needs && spread_span.is_none() && !broken_before(s.span) && !spread_reported {
                     spread_reported = true;
-                    cx.push(
-                        Diagnostic::new(Code::Structure, at, format!("{owner} needs the load spreading, but no `spread` stands before it"))
-                            .with_label("area unknown here")
-                            .with_help("add `spread angle=26.6deg length=2.6m width=0.3m` (or `area=…`) above the first area-dependent component"),
-                    );
+                    let d = Diagnostic::new(Code::Structure, at, format!("{owner} needs the load spreading, but no `spread` stands before it"))
+                        .with_label("area unknown here");
+                    // A `spread` further down acts only on what follows it.
+                    let later = block.body.iter().find_map(|i| match i {
+                        Item::Stmt(Stmt { kind: StmtKind::Spread { .. }, span }) if span.start > s.span.start => Some(*span),
+                        _ => None,
+                    });
+                    cx.push(match later {
+                        Some(sp) => d.with_related(sp, "the `spread`, below the component").with_help(format!(
+                            "move the existing `spread` up, above {owner}: a `spread` applies to the components after it"
+                        )),
+                        None => d.with_help("add `spread angle=26.6deg length=2.6m width=0.3m` (or `area=…`) above the first area-dependent component"),
+                    });
                     ok = false;
                 }
                 if !v.complete {

@@ -66,10 +66,13 @@ pub enum Code {
     WarnNearlyMassless,
     /// A plugin component that was not checked because plugins were not loaded.
     WarnPluginNotLoaded,
+    /// A value outside its parameter's typical range, or a model whose values
+    /// are each fine but cannot be meant together (a chain deeper than 20 m).
+    WarnImplausible,
 }
 
 impl Code {
-    pub const ALL: [Code; 18] = [
+    pub const ALL: [Code; 19] = [
         Code::Syntax,
         Code::Unit,
         Code::Dimension,
@@ -88,6 +91,7 @@ impl Code {
         Code::WarnHighDamping,
         Code::WarnNearlyMassless,
         Code::WarnPluginNotLoaded,
+        Code::WarnImplausible,
     ];
 
     pub fn as_str(&self) -> &'static str {
@@ -110,6 +114,7 @@ impl Code {
             Code::WarnHighDamping => "tvl::warning::high_damping",
             Code::WarnNearlyMassless => "tvl::warning::nearly_massless",
             Code::WarnPluginNotLoaded => "tvl::warning::plugin_not_loaded",
+            Code::WarnImplausible => "tvl::warning::implausible",
         }
     }
 

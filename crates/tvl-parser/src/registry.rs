@@ -48,6 +48,86 @@ pub struct Caution {
     pub message: String,
 }
 
+/// The range a value of a parameter usually lies in, and where that range
+/// comes from. A value outside it is legal but gets a
+/// `tvl::warning::implausible` (docs/language.md lists every range).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Typical {
+    /// Bounds in SI, inclusive.
+    pub lo: f64,
+    pub hi: f64,
+    /// The unit the parameter is usually written in, for messages (`MN/m3`,
+    /// `%`, `deg`); empty for a plain number.
+    pub unit: String,
+    /// Where the range comes from: the paper's tables, a datasheet, a textbook.
+    pub source: String,
+}
+
+impl Typical {
+    /// A range written in `unit` (`Typical::new(2.0, 500.0, "MN/m3", …)`).
+    /// Panics on a unit the unit parser does not read: the ranges are
+    /// constants of this crate (and a plugin's unit is checked when loaded).
+    pub fn new(lo: f64, hi: f64, unit: &str, source: &str) -> Typical {
+        let f = unit_factor(unit).unwrap_or_else(|| panic!("typical range in unknown unit `{unit}`"));
+        Typical { lo: lo * f, hi: hi * f, unit: unit.into(), source: source.into() }
+    }
+
+    pub fn contains(&self, v: f64) -> bool {
+        v >= self.lo && v <= self.hi
+    }
+
+    /// "2–500 MN/m3", "0–50 %", "0–45°", "0.1–0.45".
+    pub fn range_text(&self) -> String {
+        let f = unit_factor(&self.unit).unwrap_or(1.0);
+        let (lo, hi) = (fmt_typical(self.lo / f), fmt_typical(self.hi / f));
+        match self.unit.as_str() {
+            "" => format!("{lo}–{hi}"),
+            "deg" => format!("{lo}–{hi}°"),
+            u => format!("{lo}–{hi} {u}"),
+        }
+    }
+
+    /// A value in the usual unit: "0.02 MN/m3".
+    pub fn in_unit(&self, v: f64) -> String {
+        let f = unit_factor(&self.unit).unwrap_or(1.0);
+        let n = fmt_typical(v / f);
+        match self.unit.as_str() {
+            "" => n,
+            "deg" => format!("{n}°"),
+            u => format!("{n} {u}"),
+        }
+    }
+}
+
+/// The SI factor of a unit's text (`""` is a plain number).
+pub fn unit_factor(unit: &str) -> Option<f64> {
+    if unit.is_empty() {
+        return Some(1.0);
+    }
+    crate::units::parse_unit(unit).ok().map(|u| u.to_si(1.0))
+}
+
+/// A number for a range: up to 4 significant digits, no trailing zeros.
+fn fmt_typical(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if (1e-4..1e7).contains(&a) {
+        let digits = (3 - a.log10().floor() as i32).max(0) as usize;
+        let s = format!("{v:.digits$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        let s = format!("{v:.3e}");
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.'))
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParamSchema {
     pub name: String,
@@ -58,13 +138,25 @@ pub struct ParamSchema {
     pub min: Option<Bound>,
     pub max: Option<Bound>,
     pub caution: Option<Caution>,
+    /// The range the value usually lies in (`None`: any allowed value is
+    /// usual, e.g. a word, or a cost in the file's currency).
+    pub typical: Option<Typical>,
     /// What it is, e.g. "Young's modulus".
     pub doc: String,
 }
 
 impl ParamSchema {
     fn new(name: &str, ty: ParamType, doc: &str) -> Self {
-        ParamSchema { name: name.into(), ty, default: None, min: None, max: None, caution: None, doc: doc.into() }
+        ParamSchema {
+            name: name.into(),
+            ty,
+            default: None,
+            min: None,
+            max: None,
+            caution: None,
+            typical: None,
+            doc: doc.into(),
+        }
     }
     fn q(name: &str, dim: Dimension, doc: &str) -> Self {
         Self::new(name, ParamType::Quantity(dim), doc)
@@ -87,6 +179,11 @@ impl ParamSchema {
     }
     fn caution(mut self, c: Caution) -> Self {
         self.caution = Some(c);
+        self
+    }
+    /// The typical range, in `unit`, and its source.
+    fn typical(mut self, lo: f64, hi: f64, unit: &str, source: &str) -> Self {
+        self.typical = Some(Typical::new(lo, hi, unit, source));
         self
     }
     pub fn dimension(&self) -> Option<Dimension> {
@@ -187,6 +284,20 @@ pub struct Registry {
     frequency: KindSchema,
 }
 
+/// The sources of the typical ranges (docs/language.md names them beside
+/// each parameter).
+mod src {
+    pub const T1_T2: &str = "the paper's Tables 1 and 2";
+    pub const DAMPING: &str = "the paper's §3.2 (2–5 % elastic, at least 15 % for a granular layer)";
+    pub const MATS: &str =
+        "the paper's Tables 1 and 2 (40 mm, 85 mm; 20, 24 MN/m3) and ballast-mat datasheets (static bed modulus 0.01–0.3 N/mm3)";
+    pub const PADS: &str = "Thompson, Railway Noise and Vibration (rail pads about 50–1000 MN/m)";
+    pub const ESVELD: &str = "Esveld, Modern Railway Track (sleepers, ballast and subgrade)";
+    pub const ROCK: &str = "Thompson, Railway Noise and Vibration (rock and stiff soil; hard rock about 2700 kg/m3, 5000 m/s)";
+    pub const CONTACT: &str = "Thompson, Railway Noise and Vibration (Hertzian contact about 1–1.5 GN/m)";
+    pub const GRID: &str = "tvl's own advice: a grid fine enough to resolve 15 % damped resonances";
+}
+
 fn alt(sets: &[&[&str]], required: bool) -> Alternative {
     Alternative { sets: sets.iter().map(|s| s.iter().map(|p| p.to_string()).collect()).collect(), required }
 }
@@ -202,11 +313,13 @@ fn damping() -> [ParamSchema; 2] {
                 below: None,
                 code: crate::diagnostic::Code::WarnHighDamping,
                 message: "a damping ratio above 50 % is unusually high for track materials".into(),
-            }),
+            })
+            .typical(0.0, 50.0, "%", src::DAMPING),
         ParamSchema::q("loss", Dimension::RATIO, "loss factor η = 2ξ")
             .default(0.0)
             .non_negative()
-            .max(Bound::excl(2.0)),
+            .max(Bound::excl(2.0))
+            .typical(0.0, 1.0, "", src::DAMPING),
     ]
 }
 
@@ -232,7 +345,7 @@ impl Registry {
             name: "mass".into(),
             doc: "a lumped mass on the current node (a sleeper, a rail); adds no node".into(),
             reference: None,
-            params: vec![ParamSchema::q("mass", D::MASS, "mass").non_negative()],
+            params: vec![ParamSchema::q("mass", D::MASS, "mass").non_negative().typical(10.0, 10_000.0, "kg", src::ESVELD)],
             alternatives: vec![],
             has_thickness: false,
             needs_spread: NeedsSpread::Never,
@@ -243,9 +356,10 @@ impl Registry {
             doc: "a massless spring–damper between two nodes".into(),
             reference: None,
             params: vec![
-                ParamSchema::q("k", D::STIFFNESS, "stiffness").positive(),
+                ParamSchema::q("k", D::STIFFNESS, "stiffness").positive().typical(1.0, 10_000.0, "MN/m", src::PADS),
                 ParamSchema::q("s", D::BED_MODULUS, "bed modulus, multiplied by the area at the spring's depth")
-                    .positive(),
+                    .positive()
+                    .typical(2.0, 1000.0, "MN/m3", src::MATS),
                 damp[0].clone(),
                 damp[1].clone(),
             ],
@@ -259,9 +373,18 @@ impl Registry {
             doc: "a mass on the upper node on a spring to the next node: a wagon on its suspension, an axle on its rail pad".into(),
             reference: Some("eq. (2), Fig. 2(b)".into()),
             params: vec![
-                ParamSchema::q("mass", D::MASS, "mass on the upper node").non_negative(),
-                ParamSchema::q("k", D::STIFFNESS, "spring stiffness").positive(),
-                ParamSchema::q("f0", D::FREQUENCY, "natural frequency of the mass on the spring: k = m(2πf0)²").positive(),
+                ParamSchema::q("mass", D::MASS, "mass on the upper node")
+                    .non_negative()
+                    .typical(10.0, 100_000.0, "kg", src::T1_T2),
+                ParamSchema::q("k", D::STIFFNESS, "spring stiffness").positive().typical(
+                    0.1,
+                    1_000_000.0,
+                    "MN/m",
+                    "the paper's Table 1 (8 MN/m, 395 GN/m) and Thompson, Railway Noise and Vibration",
+                ),
+                ParamSchema::q("f0", D::FREQUENCY, "natural frequency of the mass on the spring: k = m(2πf0)²")
+                    .positive()
+                    .typical(0.5, 500.0, "Hz", "the paper's §4 (3 Hz wagon) and Thompson, Railway Noise and Vibration"),
                 damp[0].clone(),
                 damp[1].clone(),
             ],
@@ -275,11 +398,28 @@ impl Registry {
             doc: "a resilient (ballast) mat: spring–mass–spring with its mass at mid-thickness".into(),
             reference: Some("eq. (1), Fig. 2(a)".into()),
             params: vec![
-                ParamSchema::q("thickness", D::LENGTH, "mat thickness").positive(),
-                ParamSchema::q("s", D::BED_MODULUS, "bed modulus (static stiffness per area)").positive(),
-                ParamSchema::q("k", D::STIFFNESS, "total static stiffness").positive(),
-                ParamSchema::q("rho", D::DENSITY, "mass density").positive(),
-                ParamSchema::q("mass", D::MASS, "total mass").default(0.0).non_negative(),
+                ParamSchema::q("thickness", D::LENGTH, "mat thickness").positive().typical(5.0, 200.0, "mm", src::MATS),
+                ParamSchema::q("s", D::BED_MODULUS, "bed modulus (static stiffness per area)")
+                    .positive()
+                    .typical(2.0, 500.0, "MN/m3", src::MATS),
+                ParamSchema::q("k", D::STIFFNESS, "total static stiffness").positive().typical(
+                    1.0,
+                    10_000.0,
+                    "MN/m",
+                    src::MATS,
+                ),
+                ParamSchema::q("rho", D::DENSITY, "mass density").positive().typical(
+                    5.0,
+                    2000.0,
+                    "kg/m3",
+                    "the paper's Table 1 (10 kg/m3) and elastomer datasheets (300–1200 kg/m3)",
+                ),
+                ParamSchema::q("mass", D::MASS, "total mass").default(0.0).non_negative().typical(
+                    0.0,
+                    1000.0,
+                    "kg",
+                    src::MATS,
+                ),
                 damp[0].clone(),
                 damp[1].clone(),
             ],
@@ -297,15 +437,35 @@ impl Registry {
             doc: "a geolayer (ballast, fill, LECA, levelling) as a 1-D wave-equation rod".into(),
             reference: Some("eq. (3), Fig. 2(c)".into()),
             params: vec![
-                ParamSchema::q("thickness", D::LENGTH, "layer thickness").positive(),
-                ParamSchema::q("rho", D::DENSITY, "mass density").positive().caution(Caution {
-                    above: None,
-                    below: Some(1.0),
-                    code: crate::diagnostic::Code::WarnNearlyMassless,
-                    message: "a density below 1 kg/m3 makes the layer nearly massless (a spring)".into(),
-                }),
-                ParamSchema::q("E", D::PRESSURE, "Young's modulus").positive(),
-                ParamSchema::q("cp", D::VELOCITY, "compressional wave speed: E = ρ cp²").positive(),
+                ParamSchema::q("thickness", D::LENGTH, "layer thickness").positive().typical(
+                    0.02,
+                    5.0,
+                    "m",
+                    "the paper's Tables 1 and 2 (0.1–1.6 m) and Esveld, Modern Railway Track",
+                ),
+                ParamSchema::q("rho", D::DENSITY, "mass density")
+                    .positive()
+                    .caution(Caution {
+                        above: None,
+                        below: Some(1.0),
+                        code: crate::diagnostic::Code::WarnNearlyMassless,
+                        message: "a density below 1 kg/m3 makes the layer nearly massless (a spring)".into(),
+                    })
+                    .typical(
+                        10.0,
+                        3000.0,
+                        "kg/m3",
+                        "the paper's Table 1 (2100 kg/m3) and Esveld, Modern Railway Track (LECA, fills, concrete)",
+                    ),
+                ParamSchema::q("E", D::PRESSURE, "Young's modulus").positive().typical(
+                    1.0,
+                    50_000.0,
+                    "MPa",
+                    "the paper's Table 1 (160, 200 MPa) and Esveld, Modern Railway Track (soils to concrete)",
+                ),
+                ParamSchema::q("cp", D::VELOCITY, "compressional wave speed: E = ρ cp²")
+                    .positive()
+                    .typical(50.0, 5000.0, "m/s", src::ESVELD),
                 damp[0].clone(),
                 damp[1].clone(),
                 ParamSchema {
@@ -317,6 +477,7 @@ impl Registry {
                         "number of equal slices, each with its own area",
                     )
                     .default(1.0)
+                    .typical(1.0, 200.0, "", "tvl's own advice: slices thinner than a tenth of a wavelength")
                 },
             ],
             alternatives: vec![alt(&[&["E"], &["cp"]], true), alt(&[&["damp"], &["loss"]], false)],
@@ -329,9 +490,15 @@ impl Registry {
             doc: "the tunnel floor that ends the chain (impedance ρ C A over the footprint)".into(),
             reference: Some("eq. (7)".into()),
             params: vec![
-                ParamSchema::q("rho", D::DENSITY, "mass density of the rock").positive(),
-                ParamSchema::q("cp", D::VELOCITY, "compressional wave speed of the rock").positive(),
-                ParamSchema::q("E", D::PRESSURE, "Young's modulus of the rock: cp = √(E/ρ)").positive(),
+                ParamSchema::q("rho", D::DENSITY, "mass density of the rock")
+                    .positive()
+                    .typical(1500.0, 3500.0, "kg/m3", src::ROCK),
+                ParamSchema::q("cp", D::VELOCITY, "compressional wave speed of the rock")
+                    .positive()
+                    .typical(1000.0, 7000.0, "m/s", src::ROCK),
+                ParamSchema::q("E", D::PRESSURE, "Young's modulus of the rock: cp = √(E/ρ)")
+                    .positive()
+                    .typical(1.0, 150.0, "GPa", src::ROCK),
                 ParamSchema::new(
                     "coupling",
                     ParamType::Choice(vec!["rigid".into(), "dashpot".into(), "cone".into()]),
@@ -340,9 +507,11 @@ impl Registry {
                 .default(0.0),
                 ParamSchema::q("nu", D::RATIO, "Poisson's ratio of the rock, with `coupling=cone`")
                     .non_negative()
-                    .max(Bound::excl(0.5)),
+                    .max(Bound::excl(0.5))
+                    .typical(0.1, 0.45, "", src::ROCK),
                 ParamSchema::q("cs", D::VELOCITY, "shear wave speed of the rock, with `coupling=cone` (ν from cp/cs)")
-                    .positive(),
+                    .positive()
+                    .typical(500.0, 4000.0, "m/s", src::ROCK),
             ],
             alternatives: vec![alt(&[&["cp"], &["E"]], true), alt(&[&["nu"], &["cs"]], false)],
             has_thickness: false,
@@ -358,11 +527,17 @@ impl Registry {
                 ParamSchema::q("angle", D::ANGLE, "spreading angle θ from the vertical")
                     .default(0.0)
                     .non_negative()
-                    .max(Bound::excl(std::f64::consts::FRAC_PI_2)),
+                    .max(Bound::excl(std::f64::consts::FRAC_PI_2))
+                    .typical(0.0, 45.0, "deg", "the paper's §2.1 (one spreading angle θ) and Esveld, Modern Railway Track (a 2:1 load spread is 26.6°)"),
                 ParamSchema::q("length", D::LENGTH, "footprint length L at the top (e.g. the sleeper length)")
-                    .positive(),
-                ParamSchema::q("width", D::LENGTH, "footprint width B at the top (e.g. the sleeper width)").positive(),
-                ParamSchema::q("area", D::AREA, "footprint area at the top, a square of that area").positive(),
+                    .positive()
+                    .typical(0.2, 30.0, "m", "the paper's §2.1 (the sleeper's geometry) and Esveld, Modern Railway Track (sleepers about 2.6 m long)"),
+                ParamSchema::q("width", D::LENGTH, "footprint width B at the top (e.g. the sleeper width)")
+                    .positive()
+                    .typical(0.1, 10.0, "m", "the paper's §2.1 (the sleeper's geometry) and Esveld, Modern Railway Track (sleepers about 0.3 m wide)"),
+                ParamSchema::q("area", D::AREA, "footprint area at the top, a square of that area")
+                    .positive()
+                    .typical(0.05, 100.0, "m2", "Esveld, Modern Railway Track (a sleeper's bearing area, about 0.5–1 m2)"),
                 ParamSchema::new(
                     "shape",
                     ParamType::Choice(vec!["prism".into(), "cone".into()]),
@@ -379,7 +554,12 @@ impl Registry {
             name: "load".into(),
             doc: "a harmonic force on a node, downward positive".into(),
             reference: None,
-            params: vec![ParamSchema::q("phase", D::ANGLE, "phase of the force").default(0.0)],
+            params: vec![ParamSchema::q("phase", D::ANGLE, "phase of the force").default(0.0).typical(
+                -360.0,
+                360.0,
+                "deg",
+                "one turn either way (a phase beyond is the same force)",
+            )],
             alternatives: vec![],
             has_thickness: false,
             needs_spread: NeedsSpread::Never,
@@ -390,10 +570,15 @@ impl Registry {
             doc: "the frequency grid".into(),
             reference: None,
             params: vec![
-                ParamSchema::q("step", D::FREQUENCY, "grid step").positive(),
+                ParamSchema::q("step", D::FREQUENCY, "grid step").positive().typical(0.01, 50.0, "Hz", src::GRID),
                 ParamSchema {
                     min: Bound::incl(2.0),
-                    ..ParamSchema::new("points", ParamType::Integer, "number of points")
+                    ..ParamSchema::new("points", ParamType::Integer, "number of points").typical(
+                        10.0,
+                        100_000.0,
+                        "",
+                        src::GRID,
+                    )
                 },
             ],
             alternatives: vec![alt(&[&["step"], &["points"]], false)],
@@ -442,6 +627,26 @@ impl Registry {
         self.kinds.insert(kind.name.clone(), kind);
         Ok(())
     }
+}
+
+/// The words a parameter named `key` takes, when some built-in schema has a
+/// word parameter of that name (`coupling` → rigid, dashpot, cone): for the
+/// help of an empty `coupling=`, which the parser sees before any schema.
+pub fn choice_words(key: &str) -> Option<Vec<String>> {
+    let r = Registry::builtin();
+    let transfer = transfer_schema();
+    let schemas = r.kinds().chain([r.spread_schema(), r.load_schema(), r.frequency_schema(), &transfer]);
+    let mut words: Vec<String> = Vec::new();
+    for s in schemas {
+        if let Some(ParamSchema { ty: ParamType::Choice(w), .. }) = s.param(key) {
+            for x in w {
+                if !words.contains(x) {
+                    words.push(x.clone());
+                }
+            }
+        }
+    }
+    (!words.is_empty()).then_some(words)
 }
 
 /// The schema of the `transfer NAME …` statement's `key=value` options (its
@@ -493,9 +698,12 @@ pub fn roughness_schema() -> KindSchema {
         doc: "combined wheel/rail roughness turned into a contact force (moving irregularity)".into(),
         reference: None,
         params: vec![
-            ParamSchema::q("wheel_mass", Dimension::MASS, "unsprung wheel mass: α_wheel = −1/(m ω²)").positive(),
+            ParamSchema::q("wheel_mass", Dimension::MASS, "unsprung wheel mass: α_wheel = −1/(m ω²)")
+                .positive()
+                .typical(100.0, 3000.0, "kg", "the paper's Tables 1 and 2 (1200–1500 kg unsprung) and Thompson"),
             ParamSchema::q("contact", Dimension::STIFFNESS, "wheel/rail contact stiffness k_H: α_contact = 1/k_H")
-                .positive(),
+                .positive()
+                .typical(0.3, 5.0, "GN/m", src::CONTACT),
         ],
         alternatives: vec![],
         has_thickness: false,

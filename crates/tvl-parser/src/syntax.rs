@@ -806,7 +806,14 @@ fn syntax_error(line: LogicalLine, text: &str, e: &pest::error::Error<Rule>, rul
         let span = at(pos - key.len() - 1, key.len() + 1);
         let help = match next_word(rest) {
             w if !w.is_empty() && !w.contains('=') => format!("write `{key}={w}`, with no space after `=`"),
-            _ => format!("write the value right after `=`, e.g. `{key}=…` with a number and its unit"),
+            _ => match crate::registry::choice_words(key) {
+                Some(words) => format!(
+                    "`{key}` takes a word, one of {}: write e.g. `{key}={}`",
+                    words.iter().map(|w| format!("`{w}`")).collect::<Vec<_>>().join(", "),
+                    words[0]
+                ),
+                None => format!("write the value right after `=`, e.g. `{key}=…` with a number and its unit"),
+            },
         };
         return Diagnostic::new(Code::Syntax, span, format!("`{key}=` has no value"))
             .with_label("value missing")

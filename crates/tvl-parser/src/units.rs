@@ -158,7 +158,7 @@ impl Dimension {
     pub fn example_units(&self) -> &'static [&'static str] {
         match *self {
             Self::PRESSURE => &["Pa", "kPa", "MPa", "GPa"],
-            Self::BED_MODULUS => &["N/m3", "kN/m3", "MN/m3"],
+            Self::BED_MODULUS => &["N/m3", "kN/m3", "MN/m3", "N/mm3"],
             Self::STIFFNESS => &["N/m", "kN/mm", "MN/m", "GN/m"],
             Self::FORCE => &["N", "kN", "MN"],
             Self::MASS => &["kg", "t", "g"],
@@ -1028,7 +1028,7 @@ mod tests {
     #[test]
     fn units_example_and_si_units() {
         assert_eq!(Dimension::PRESSURE.example_units(), ["Pa", "kPa", "MPa", "GPa"]);
-        assert_eq!(Dimension::BED_MODULUS.example_units(), ["N/m3", "kN/m3", "MN/m3"]);
+        assert_eq!(Dimension::BED_MODULUS.example_units(), ["N/m3", "kN/m3", "MN/m3", "N/mm3"]);
         assert_eq!(Dimension::STIFFNESS.example_units(), ["N/m", "kN/mm", "MN/m", "GN/m"]);
         assert_eq!(Dimension::FORCE.example_units(), ["N", "kN", "MN"]);
         assert_eq!(Dimension::MASS.example_units(), ["kg", "t", "g"]);

@@ -145,6 +145,7 @@ fn q(name: &str, dim: Dimension, doc: &str, default: Option<f64>, min: Option<Bo
         min,
         max: None,
         caution: None,
+        typical: None,
         doc: doc.into(),
     }
 }
