@@ -319,6 +319,17 @@ fn a_session_in_utf16() {
 }
 
 #[test]
+fn bed_moduli_complete_to_n_per_mm3() {
+    let mut s = Server::start();
+    s.initialize(json!({}), Value::Null);
+    // A bed modulus offers N/mm3, the unit of mat datasheets.
+    s.open(&FIXED.replace("  rock floor", "  mat m thickness=40mm s=0.02\n  rock floor"));
+    let names = labels(&s.at("textDocument/completion", 5, 29));
+    assert!(names.contains(&"N/mm3".to_string()) && names.contains(&"MN/m3".to_string()), "{names:?}");
+    assert_eq!(s.stop(), 0);
+}
+
+#[test]
 fn utf8_positions_when_the_client_offers_them() {
     let mut s = Server::start();
     let init = s.initialize(json!({"general": {"positionEncodings": ["utf-8", "utf-16"]}}), Value::Null);

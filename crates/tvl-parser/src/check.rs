@@ -84,6 +84,7 @@ pub fn check_in(source: &str, registry: &Registry, plugins: Plugins<'_>, dir: Op
         dir: dir.map(std::path::Path::to_path_buf),
         profiles: HashMap::new(),
         profile_layers: Vec::new(),
+        implausible: 0,
     };
     load_plugins(&tree, &mut registry, plugins, &mut cx);
     let model = lower(&tree, &registry, &mut cx);
@@ -114,6 +115,8 @@ struct Cx {
     profiles: HashMap<String, (Option<profile::Profile>, Span)>,
     /// The layers with `E=PROFILE`, by their statement's source.
     profile_layers: Vec<(SourceId, profile::Pending)>,
+    /// How many values were outside their typical range (see `plausibility`).
+    implausible: usize,
 }
 
 impl Cx {

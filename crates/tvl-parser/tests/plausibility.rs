@@ -190,3 +190,13 @@ fn the_typical_ranges_are_documented_as_the_registry_has_them() {
     let found = doc.split_once(start).and_then(|(_, rest)| rest.split_once(end)).map(|(t, _)| t);
     assert_eq!(found, Some(table.as_str()), "docs/language.md should hold, between the markers:\n{table}");
 }
+
+#[test]
+fn many_implausible_values_are_reported_up_to_a_bound() {
+    let slices: String = (0..500).map(|i| format!("  layer l{i} thickness=1mm rho=1800kg/m3 E=150MPa\n")).collect();
+    let text = BASE.replacen("  rock", &format!("{slices}  rock"), 1);
+    let c = check(&text, &Registry::builtin(), Plugins::Unsupported);
+    let n = c.diagnostics.iter().filter(|d| d.code == Code::WarnImplausible).count();
+    assert_eq!(n, 21, "20 values and one `and more`");
+    assert!(c.diagnostics.last().unwrap().message.contains("only the first 20"));
+}

@@ -26,6 +26,11 @@ pub const MAX_DEPTH: f64 = 20.0;
 /// is about 10–13 m wide (Esveld, Modern Railway Track).
 pub const MAX_FOOTPRINT: f64 = 15.0;
 
+/// At most this many values per file are reported outside their typical
+/// range; one more warning says that the rest are not (100 000 slices of 1 mm
+/// would otherwise be 100 000 warnings).
+pub const MAX_REPORTED: usize = 20;
+
 /// A `mass_spring` at the top of a chain whose own natural frequency is below
 /// this is a vehicle on its suspension (the paper's wagon: 3 Hz).
 const SUSPENSION_HZ: f64 = 20.0;
@@ -89,6 +94,27 @@ pub(super) fn typical_value(p: &ParamSchema, v: f64, value: &Value, cx: &mut Cx)
     let Ok(number) = q.number.parse::<f64>() else {
         return;
     };
+    cx.implausible += 1;
+    if cx.implausible > MAX_REPORTED {
+        if cx.implausible == MAX_REPORTED + 1 {
+            cx.push(
+                Diagnostic::new(
+                    Code::WarnImplausible,
+                    q.span,
+                    format!(
+                        "`{}={}{}` and further values are outside their typical ranges; only the first {MAX_REPORTED} \
+                         are reported",
+                        p.name,
+                        q.number,
+                        q.unit.as_ref().map_or("", |u| u.text.as_str())
+                    ),
+                )
+                .with_label("and more")
+                .with_help("fix the values above, then check again to see the rest"),
+            );
+        }
+        return;
+    }
     let dim = p.dimension();
     let unit = q.unit.as_ref().map(|u| u.text.as_str());
     let written_factor = match unit {
