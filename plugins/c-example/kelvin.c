@@ -25,13 +25,17 @@
 static const TvlParam KELVIN_PARAMS[] = {
     {
         sizeof(TvlParam),
-        TVL_PARAM_REQUIRED | TVL_PARAM_MIN_EXCLUSIVE, /* required, k > 0 */
+        /* required, k > 0, with a typical range (ABI 1.1) */
+        TVL_PARAM_REQUIRED | TVL_PARAM_MIN_EXCLUSIVE | TVL_PARAM_TYPICAL,
         "k",
         "spring stiffness",
         0.0,      /* default: ignored for a required parameter */
         0.0,      /* min */
         INFINITY, /* max: none */
         {1, 0, -2, 0}, /* N/m = kg s^-2 */
+        1e6, 1e10, /* typical: 1 MN/m to 10 GN/m, outside: tvl::warning::implausible */
+        "MN/m",    /* the unit the range is shown in */
+        "rail pad and baseplate datasheets (about 50-1000 MN/m)",
     },
     {
         sizeof(TvlParam),
@@ -42,6 +46,7 @@ static const TvlParam KELVIN_PARAMS[] = {
         0.0,
         INFINITY,
         {1, 0, -1, 0}, /* N s/m = kg s^-1 */
+        0.0, 0.0, NULL, NULL, /* no typical range (no TVL_PARAM_TYPICAL) */
     },
 };
 

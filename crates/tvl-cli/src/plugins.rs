@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 use tvl_parser::ir::{ExternalStiffness, RawStiffness};
-use tvl_parser::registry::{Bound, KindSchema, NeedsSpread, Origin, ParamSchema, ParamType, BUILTIN_KINDS};
+use tvl_parser::registry::{Bound, KindSchema, NeedsSpread, Origin, ParamSchema, ParamType, Typical, BUILTIN_KINDS};
 use tvl_parser::units::Dimension;
 use tvl_parser::{PluginHost, Registry};
 use tvl_plugin::host::{self, KindInfo, LoadedPlugin};
@@ -45,6 +45,10 @@ fn schema(kind: &KindInfo) -> KindSchema {
             } else {
                 ParamType::Quantity(dim)
             };
+            let shown = match &ty {
+                ParamType::Quantity(d) => *d,
+                _ => Dimension::NONE,
+            };
             ParamSchema {
                 name: p.name.clone(),
                 ty,
@@ -52,7 +56,7 @@ fn schema(kind: &KindInfo) -> KindSchema {
                 min: p.min.is_finite().then_some(Bound { value: p.min, inclusive: !p.min_exclusive }),
                 max: p.max.is_finite().then_some(Bound { value: p.max, inclusive: !p.max_exclusive }),
                 caution: None,
-                typical: None,
+                typical: p.typical.as_ref().map(|t| typical(t, shown, &kind.plugin)),
                 doc: if p.doc.is_empty() { p.name.clone() } else { p.doc.clone() },
             }
         })
@@ -70,6 +74,18 @@ fn schema(kind: &KindInfo) -> KindSchema {
         has_thickness: kind.has_thickness,
         needs_spread: NeedsSpread::Never,
         origin: Origin::Plugin { plugin: kind.plugin.clone(), stiffness: Arc::new(PluginKind(kind.clone())) },
+    }
+}
+
+/// A plugin's typical range as the registry holds it: shown in its unit
+/// when that is a unit tvl reads of the parameter's dimension, else in SI.
+fn typical(t: &tvl_plugin::host::TypicalRange, dim: Dimension, plugin: &str) -> Typical {
+    let fits = tvl_parser::units::parse_unit(&t.unit).is_ok_and(|u| u.dim == dim);
+    Typical {
+        lo: t.min,
+        hi: t.max,
+        unit: if fits { t.unit.clone() } else { dim.si_unit() },
+        source: if t.source.is_empty() { format!("the plugin `{plugin}`") } else { t.source.clone() },
     }
 }
 

@@ -114,7 +114,7 @@ fn cc(dir: &Path, stem: &str, src: &Path) -> PathBuf {
     let lib = dir.join(lib_name(stem));
     let include = workspace().join("crates/tvl-plugin/include");
     let out = Command::new(std::env::var("CC").unwrap_or_else(|_| "cc".to_owned()))
-        .args(["-std=c99", "-Wall", "-Wextra", "-Werror", "-shared", "-fPIC", "-I"])
+        .args(["-std=c99", "-Wall", "-Wextra", "-Wno-missing-field-initializers", "-Werror", "-shared", "-fPIC", "-I"])
         .arg(&include)
         .arg("-o")
         .arg(&lib)
@@ -362,6 +362,25 @@ fn the_c_example_builds_with_cc_and_solves() {
         let scale = re.hypot(im);
         assert!((fr - re).hypot(fi - im) <= 1e-12 * scale, "{f} Hz: {fr} + {fi}i vs {re} + {im}i");
     }
+}
+
+/// The C example declares a typical range for `k` (ABI 1.1): a bare `k=500`
+/// (meant: MN/m) warns as a built-in parameter would, naming MN/m.
+#[test]
+fn a_plugin_typical_range_warns_like_a_builtin_one() {
+    let dir = scratch("c_example_typical");
+    let example = workspace().join("plugins/c-example");
+    cc(&dir, "kelvin", &example.join("kelvin.c"));
+    let text = "plugin \"kelvin\"\ntrack t {\n  mass top mass=100kg\n  kelvin el k=500 c=300N*s/m\n  \
+                spread area=1m2 angle=0deg\n  rock floor rho=2700kg/m3 cp=5000m/s\n  load top 1N\n}\n";
+    let file = write(&dir, "typical.tvl", text);
+    let o = tvl_in(&dir, &["check", file.to_str().unwrap()], &[]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(err.contains("tvl::warning::implausible") && err.contains("`k=500MN/m`"), "{err}");
+    assert!(err.contains("1–10000 MN/m") && err.contains("rail pad and baseplate datasheets"), "{err}");
+    let o = tvl_in(&dir, &["check", "--deny-warnings", file.to_str().unwrap()], &[]);
+    assert_eq!(code(&o), 1, "{}", stderr(&o));
 }
 
 #[test]

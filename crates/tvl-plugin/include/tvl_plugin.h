@@ -63,6 +63,7 @@ extern "C" {
 #define TVL_PARAM_MIN_EXCLUSIVE (1u << 1) /* value > min (else >= min) */
 #define TVL_PARAM_MAX_EXCLUSIVE (1u << 2) /* value < max (else <= max) */
 #define TVL_PARAM_INTEGER (1u << 3)       /* value is an integer (a count) */
+#define TVL_PARAM_TYPICAL (1u << 4)       /* ABI 1.1: typical_min..typical_max is set */
 
 /* The size of the message buffer the host passes to a stiffness function. */
 #define TVL_MESSAGE_CAPACITY 1024u
@@ -106,7 +107,17 @@ typedef struct TvlParam {
     double min;           /* -INFINITY for none */
     double max;           /* INFINITY for none */
     TvlDimension dimension;
+    /* Appended in ABI 1.1, read only with TVL_PARAM_TYPICAL in flags (so a
+     * zero-initialised tail, or a 1.0 struct of TVL_PARAM_V1_0_SIZE bytes,
+     * has no typical range). */
+    double typical_min;         /* typical range in SI, inclusive */
+    double typical_max;         /* (outside it: tvl::warning::implausible) */
+    const char *typical_unit;   /* the unit the range is shown in, e.g. "MN/m3"; NULL: SI */
+    const char *typical_source; /* where the range comes from; may be NULL */
 } TvlParam;
+
+/* sizeof(TvlParam) of ABI 1.0, still accepted. */
+#define TVL_PARAM_V1_0_SIZE 56
 
 typedef struct TvlKind {
     uint32_t struct_size; /* sizeof(TvlKind) */

@@ -72,8 +72,14 @@ pub const PARAM_MIN_EXCLUSIVE: u32 = 1 << 1;
 pub const PARAM_MAX_EXCLUSIVE: u32 = 1 << 2;
 /// [`TvlParam::flags`]: the value must be an integer (a count).
 pub const PARAM_INTEGER: u32 = 1 << 3;
+/// [`TvlParam::flags`] (ABI 1.1): the parameter has a typical range,
+/// `typical_min` … `typical_max` (the struct must then be of this revision's
+/// size). Without the flag those fields are ignored, so a zero-initialised 1.1
+/// struct, or a 1.0 one, has none; a host older than 1.1 rejects the flag.
+pub const PARAM_TYPICAL: u32 = 1 << 4;
 /// Every parameter flag this host understands; any other bit is rejected.
-pub const PARAM_KNOWN_FLAGS: u32 = PARAM_REQUIRED | PARAM_MIN_EXCLUSIVE | PARAM_MAX_EXCLUSIVE | PARAM_INTEGER;
+pub const PARAM_KNOWN_FLAGS: u32 =
+    PARAM_REQUIRED | PARAM_MIN_EXCLUSIVE | PARAM_MAX_EXCLUSIVE | PARAM_INTEGER | PARAM_TYPICAL;
 
 /// The size of the message buffer the host passes to `stiffness`.
 pub const MESSAGE_CAPACITY: usize = 1024;
@@ -240,7 +246,23 @@ pub struct TvlParam {
     pub max: f64,
     /// The SI dimension of the value.
     pub dimension: Dimension,
+    // ---- appended in ABI 1.1, read only with [`PARAM_TYPICAL`] (a 1.0
+    // struct of [`PARAM_V1_0_SIZE`] bytes has no typical range). ----
+    /// The typical range, in SI, inclusive: a value outside it is legal but
+    /// gets `tvl::warning::implausible`.
+    pub typical_min: f64,
+    pub typical_max: f64,
+    /// The unit the range is shown in (`"MN/m3"`), a unit tvl reads of the
+    /// parameter's dimension; null for the SI unit.
+    pub typical_unit: *const c_char,
+    /// Where the range comes from (a datasheet, a textbook); may be null.
+    pub typical_source: *const c_char,
 }
+
+/// `sizeof(TvlParam)` of ABI 1.0, before the typical range was appended: a
+/// host accepts parameter arrays of this stride (their typical range is
+/// absent).
+pub const PARAM_V1_0_SIZE: u32 = std::mem::offset_of!(TvlParam, typical_min) as u32;
 
 // SAFETY: the ABI contract makes everything a descriptor points at immutable
 // and alive for as long as the library is loaded (forever, since the host never

@@ -82,6 +82,18 @@ pub struct ParamInfo {
     pub max_exclusive: bool,
     /// The value must be an integer.
     pub integer: bool,
+    /// The typical range, when the plugin declares one (ABI 1.1).
+    pub typical: Option<TypicalRange>,
+}
+
+/// A parameter's typical range as a plugin declares it: SI bounds, the unit
+/// to show it in (empty: SI) and its source (empty: none given).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TypicalRange {
+    pub min: f64,
+    pub max: f64,
+    pub unit: String,
+    pub source: String,
 }
 
 impl ParamInfo {
@@ -517,7 +529,30 @@ unsafe fn read_param(p: &TvlParam, at: &str, kind: &str) -> Result<ParamInfo, Pl
         min_exclusive: p.flags & abi::PARAM_MIN_EXCLUSIVE != 0,
         max_exclusive: p.flags & abi::PARAM_MAX_EXCLUSIVE != 0,
         integer: p.flags & abi::PARAM_INTEGER != 0,
+        typical: None,
     };
+    // ABI 1.1: a typical range, with its flag.
+    if p.flags & abi::PARAM_TYPICAL != 0 {
+        if p.struct_size < size_of::<TvlParam>() as u32 {
+            return Err(bad(format!(
+                "TVL_PARAM_TYPICAL needs the ABI 1.1 struct ({} bytes), but struct_size is {}",
+                size_of::<TvlParam>(),
+                p.struct_size
+            )));
+        }
+        let (lo, hi) = (p.typical_min, p.typical_max);
+        if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+            return Err(bad(format!("typical range [{lo}, {hi}] must be two finite numbers, min ≤ max")));
+        }
+        if lo < info.min || hi > info.max {
+            return Err(bad(format!("typical range [{lo}, {hi}] outside the allowed range {}", info.range_text())));
+        }
+        // SAFETY: the caller's guarantee covers the 1.1 strings too.
+        let unit = unsafe { read_string(p.typical_unit, &format!("{at}.typical_unit"), true) }?;
+        // SAFETY: as above.
+        let source = unsafe { read_string(p.typical_source, &format!("{at}.typical_source"), true) }?;
+        info.typical = Some(TypicalRange { min: lo, max: hi, unit, source });
+    }
     if info.min == info.max && (info.min_exclusive || info.max_exclusive) {
         return Err(bad(format!("the range {} is empty", info.range_text())));
     }
@@ -614,9 +649,29 @@ unsafe fn read_string(ptr: *const c_char, field: &str, nullable: bool) -> Result
 }
 
 /// The v1 structs that start with `uint32_t struct_size` and come in arrays.
-trait Sized32: Copy {}
-impl Sized32 for TvlKind {}
-impl Sized32 for TvlParam {}
+///
+/// # Safety
+/// All-zero bytes must be a valid value of the type (it holds integers,
+/// floats, raw pointers and optional function pointers only).
+unsafe trait Sized32: Copy {
+    /// The smallest `struct_size` accepted: that of ABI 1.0.
+    const MIN_SIZE: u32 = size_of::<Self>() as u32;
+    /// Mark what a struct of `size` bytes, shorter than this host's, lacks.
+    fn absent_tail(&mut self, _size: u32) {}
+}
+// SAFETY: integers, raw pointers and an `Option<fn>`: all-zero is valid.
+unsafe impl Sized32 for TvlKind {}
+// SAFETY: integers, floats and raw pointers: all-zero is valid.
+unsafe impl Sized32 for TvlParam {
+    const MIN_SIZE: u32 = abi::PARAM_V1_0_SIZE;
+    fn absent_tail(&mut self, size: u32) {
+        if size < size_of::<TvlParam>() as u32 {
+            // A 1.0 parameter: no typical range (the zeros stand for none).
+            self.typical_unit = std::ptr::null();
+            self.typical_source = std::ptr::null();
+        }
+    }
+}
 
 /// Copy an array of `count` ABI structs at `ptr`, whose stride is the
 /// `struct_size` of its first element (each element must repeat it).
@@ -637,7 +692,13 @@ unsafe fn read_array<T: Sized32>(ptr: *const T, count: usize, field: &str, max: 
     check_aligned(ptr, field)?;
     // SAFETY: non-null, aligned, count > 0: the first element's leading u32.
     let stride = unsafe { ptr.cast::<u32>().read() };
-    check_size::<T>(stride, &format!("{field}[0].struct_size"))?;
+    if stride < T::MIN_SIZE {
+        return Err(PluginError::StructTooSmall {
+            field: format!("{field}[0].struct_size"),
+            found: stride,
+            required: T::MIN_SIZE,
+        });
+    }
     if !(stride as usize).is_multiple_of(align_of::<T>()) {
         return Err(PluginError::BadStructSize {
             field: format!("{field}[0].struct_size"),
@@ -660,8 +721,16 @@ unsafe fn read_array<T: Sized32>(ptr: *const T, count: usize, field: &str, max: 
                 reason: format!("the elements of an array share one size, and {field}[0] has {stride}"),
             });
         }
-        // SAFETY: at least `size_of::<T>()` ≤ stride bytes of a v1 struct here.
-        out.push(unsafe { element.read() });
+        // An older (shorter) struct: copy its bytes over zeros, then mark the
+        // fields it does not have.
+        let n = (stride as usize).min(size_of::<T>());
+        // SAFETY: all-zero is a valid `T` (the `Sized32` contract).
+        let mut value: T = unsafe { std::mem::zeroed() };
+        // SAFETY: `n` ≤ stride readable bytes at `element`, `n` ≤ size_of::<T>()
+        // writable bytes at `value`; the two do not overlap.
+        unsafe { std::ptr::copy_nonoverlapping(element.cast::<u8>(), (&raw mut value).cast::<u8>(), n) };
+        value.absent_tail(stride);
+        out.push(value);
     }
     Ok(out)
 }
@@ -710,6 +779,7 @@ mod tests {
             min_exclusive: false,
             max_exclusive: true,
             integer: false,
+            typical: None,
         };
         assert_eq!(p.range_text(), "[0, 1)");
         assert!(p.admits(0.0) && p.admits(0.5) && !p.admits(1.0) && !p.admits(f64::NAN));

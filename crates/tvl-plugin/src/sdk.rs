@@ -273,6 +273,9 @@ pub struct Param {
     pub min_exclusive: bool,
     pub max_exclusive: bool,
     pub integer: bool,
+    /// The typical range in SI, its display unit and its source (see
+    /// [`Param::typical`]).
+    pub typical: Option<(f64, f64, &'static str, &'static str)>,
 }
 
 impl Param {
@@ -288,6 +291,7 @@ impl Param {
             min_exclusive: false,
             max_exclusive: false,
             integer: false,
+            typical: None,
         }
     }
     /// A parameter with a default value (in SI).
@@ -325,6 +329,13 @@ impl Param {
         self.integer = true;
         self
     }
+    /// The range values usually lie in, in SI (`lo ≤ v ≤ hi`), shown in `unit`
+    /// (a unit tvl reads, e.g. `"MN/m"`; `""` for SI), from `source`: a value
+    /// outside it gets `tvl::warning::implausible`, as built-in parameters do.
+    pub const fn typical(mut self, lo: f64, hi: f64, unit: &'static str, source: &'static str) -> Self {
+        self.typical = Some((lo, hi, unit, source));
+        self
+    }
     fn flags(&self) -> u32 {
         let mut flags = 0;
         if self.default.is_none() {
@@ -338,6 +349,9 @@ impl Param {
         }
         if self.integer {
             flags |= abi::PARAM_INTEGER;
+        }
+        if self.typical.is_some() {
+            flags |= abi::PARAM_TYPICAL;
         }
         flags
     }
@@ -467,6 +481,16 @@ pub mod __private {
                         min: p.min,
                         max: p.max,
                         dimension: p.dimension,
+                        typical_min: p.typical.map_or(0.0, |t| t.0),
+                        typical_max: p.typical.map_or(0.0, |t| t.1),
+                        typical_unit: match p.typical {
+                            Some((_, _, u, _)) if !u.is_empty() => leak_c_str(u, "typical unit"),
+                            _ => std::ptr::null(),
+                        },
+                        typical_source: match p.typical {
+                            Some((_, _, _, s)) if !s.is_empty() => leak_c_str(s, "typical source"),
+                            _ => std::ptr::null(),
+                        },
                     })
                     .collect();
                 let params: &'static [TvlParam] = Box::leak(params.into_boxed_slice());

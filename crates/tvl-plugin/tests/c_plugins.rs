@@ -42,14 +42,15 @@ static const size_t LAYOUT[] = {
     F(TvlKind, user_data),
     sizeof(TvlParam), F(TvlParam, struct_size), F(TvlParam, flags), F(TvlParam, name),
     F(TvlParam, doc), F(TvlParam, default_value), F(TvlParam, min), F(TvlParam, max),
-    F(TvlParam, dimension),
+    F(TvlParam, dimension), F(TvlParam, typical_min), F(TvlParam, typical_max),
+    F(TvlParam, typical_unit), F(TvlParam, typical_source), TVL_PARAM_V1_0_SIZE,
     sizeof(TvlDimension), F(TvlDimension, mass), F(TvlDimension, length),
     F(TvlDimension, time), F(TvlDimension, reserved),
     F(struct align_desc, x), F(struct align_kind, x), F(struct align_param, x),
     TVL_PLUGIN_ABI_VERSION, TVL_STATUS_OK, TVL_STATUS_INVALID_PARAMETERS,
     TVL_STATUS_OUT_OF_RANGE, TVL_STATUS_INTERNAL_ERROR, TVL_STATUS_PANIC,
     TVL_KIND_HAS_THICKNESS, TVL_PARAM_REQUIRED, TVL_PARAM_MIN_EXCLUSIVE,
-    TVL_PARAM_MAX_EXCLUSIVE, TVL_PARAM_INTEGER, TVL_MESSAGE_CAPACITY,
+    TVL_PARAM_MAX_EXCLUSIVE, TVL_PARAM_INTEGER, TVL_PARAM_TYPICAL, TVL_MESSAGE_CAPACITY,
 };
 TVL_PLUGIN_EXPORT size_t tvl_test_layout(size_t i) {
     return i < sizeof(LAYOUT) / sizeof(LAYOUT[0]) ? LAYOUT[i] : (size_t)-1;
@@ -83,6 +84,11 @@ TVL_PLUGIN_EXPORT size_t tvl_test_layout(size_t i) {
         ("min", offset_of!(TvlParam, min)),
         ("max", offset_of!(TvlParam, max)),
         ("dimension", offset_of!(TvlParam, dimension)),
+        ("typical_min", offset_of!(TvlParam, typical_min)),
+        ("typical_max", offset_of!(TvlParam, typical_max)),
+        ("typical_unit", offset_of!(TvlParam, typical_unit)),
+        ("typical_source", offset_of!(TvlParam, typical_source)),
+        ("TVL_PARAM_V1_0_SIZE", PARAM_V1_0_SIZE as usize),
         ("sizeof(TvlDimension)", size_of::<Dimension>()),
         ("mass", offset_of!(Dimension, mass)),
         ("length", offset_of!(Dimension, length)),
@@ -102,6 +108,7 @@ TVL_PLUGIN_EXPORT size_t tvl_test_layout(size_t i) {
         ("TVL_PARAM_MIN_EXCLUSIVE", PARAM_MIN_EXCLUSIVE as usize),
         ("TVL_PARAM_MAX_EXCLUSIVE", PARAM_MAX_EXCLUSIVE as usize),
         ("TVL_PARAM_INTEGER", PARAM_INTEGER as usize),
+        ("TVL_PARAM_TYPICAL", PARAM_TYPICAL as usize),
         ("TVL_MESSAGE_CAPACITY", MESSAGE_CAPACITY),
     ];
     // SAFETY: a library we just compiled; `tvl_test_layout` has this type.
@@ -246,6 +253,74 @@ TVL_PLUGIN_EXPORT const TvlPluginDescriptor *tvl_plugin_entry(void) { return &DE
     assert_eq!(names, ["first", "second"]);
     assert_eq!(p.kinds[1].params[1].name, "damp");
     assert_eq!(p.kinds[1].stiffness(&[2.0, 0.5], 1.0, 1.0, 0.0).unwrap()[0], (2.0, 2.0));
+}
+
+/// ABI 1.1 appends a typical range to `TvlParam`: read with its flag, and a
+/// 1.0 parameter array (stride `TVL_PARAM_V1_0_SIZE`) still loads, without one.
+#[test]
+fn typical_ranges_of_abi_1_1_and_parameters_of_abi_1_0() {
+    let p = load_c(
+        "typical",
+        r#"
+static const TvlParam NEW[] = {
+    {sizeof(TvlParam), TVL_PARAM_REQUIRED | TVL_PARAM_TYPICAL, "k", NULL, 0.0, 0.0, INFINITY, {1, 0, -2, 0},
+     1e7, 2e9, "MN/m", "rail pad datasheets"},
+    {sizeof(TvlParam), 0, "damp", NULL, 0.0, 0.0, 1.0, {0, 0, 0, 0}},
+};
+/* An ABI 1.0 plugin: its parameters end after `dimension`. */
+typedef struct {
+    uint32_t struct_size, flags; const char *name, *doc; double default_value, min, max;
+    TvlDimension dimension;
+} OldParam;
+static const OldParam OLD[] = {
+    {TVL_PARAM_V1_0_SIZE, TVL_PARAM_REQUIRED, "k", NULL, 0.0, 0.0, INFINITY, {1, 0, -2, 0}},
+    {TVL_PARAM_V1_0_SIZE, 0, "damp", NULL, 0.0, 0.0, 1.0, {0, 0, 0, 0}},
+};
+static const TvlKind KINDS[] = {
+    {sizeof(TvlKind), 0, "newpad", NULL, NEW, 2, cspring, NULL},
+    {sizeof(TvlKind), 0, "oldpad", NULL, (const TvlParam *)OLD, 2, cspring, NULL},
+};
+PLUGIN(KINDS)
+"#,
+    )
+    .unwrap();
+    assert_eq!(tvl_plugin::abi::PARAM_V1_0_SIZE, 56, "the 1.0 size is fixed forever");
+    let t = p.kinds[0].params[0].typical.as_ref().expect("a typical range");
+    assert_eq!((t.min, t.max, t.unit.as_str(), t.source.as_str()), (1e7, 2e9, "MN/m", "rail pad datasheets"));
+    assert!(p.kinds[0].params[1].typical.is_none(), "no flag, no range (the zeros are ignored)");
+    let old = &p.kinds[1].params;
+    assert_eq!(old.len(), 2);
+    assert!(old.iter().all(|q| q.typical.is_none()));
+    assert_eq!(old[1].name, "damp");
+    assert_eq!((old[1].max, old[1].default), (1.0, Some(0.0)));
+    assert_eq!(p.kinds[1].stiffness(&[2.0, 0.5], 1.0, 1.0, 0.0).unwrap()[0], (2.0, 2.0));
+}
+
+#[test]
+fn a_typical_range_must_be_sound() {
+    let e = bad_param(
+        "typical_inverted",
+        "x",
+        "0",
+        r#"TVL_PARAM_TYPICAL, "x", NULL, 0.5, 0.0, 1.0, {0, 0, 0, 0}, 0.9, 0.1, NULL, NULL"#,
+    );
+    assert!(e.to_string().contains("typical range"), "{e}");
+    let e = bad_param(
+        "typical_outside",
+        "x",
+        "0",
+        r#"TVL_PARAM_TYPICAL, "x", NULL, 0.5, 0.0, 1.0, {0, 0, 0, 0}, 0.1, 2.0, NULL, NULL"#,
+    );
+    assert!(e.to_string().contains("outside the allowed range"), "{e}");
+    let e = err(
+        "typical_old_size",
+        r#"
+static const TvlParam PARAMS[] = {{TVL_PARAM_V1_0_SIZE, TVL_PARAM_TYPICAL, "k", NULL, 0.0, 0.0, 1.0, {0, 0, 0, 0}}};
+static const TvlKind KINDS[] = {{sizeof(TvlKind), 0, "cspring", NULL, PARAMS, 1, cspring, NULL}};
+PLUGIN(KINDS)
+"#,
+    );
+    assert!(e.to_string().contains("ABI 1.1"), "{e}");
 }
 
 // --------------------------------------------------- the library and entry
@@ -728,6 +803,8 @@ fn sizes_on_64_bit_targets() {
     if size_of::<usize>() == 8 {
         assert_eq!(size_of::<TvlPluginDescriptor>(), 40);
         assert_eq!(size_of::<TvlKind>(), 56);
-        assert_eq!(size_of::<TvlParam>(), 56);
+        // ABI 1.1 appended the typical range: 56 bytes in 1.0.
+        assert_eq!(size_of::<TvlParam>(), 88);
+        assert_eq!(tvl_plugin::abi::PARAM_V1_0_SIZE, 56);
     }
 }

@@ -93,7 +93,10 @@ pub fn compile_c(name: &str, body: &str) -> PathBuf {
     std::fs::write(&src, format!("{PRELUDE}\n{body}\n")).unwrap();
     let lib = dir.join(format!("{}{name}{}", std::env::consts::DLL_PREFIX, std::env::consts::DLL_SUFFIX));
     let output = Command::new(std::env::var("CC").unwrap_or_else(|_| "cc".to_owned()))
-        .args(["-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-shared", "-fPIC"])
+        // The fixtures initialise `TvlParam` positionally as ABI 1.0 did; the
+        // fields 1.1 appends are then zero, which means "none".
+        .args(["-std=c99", "-Wall", "-Wextra", "-Wno-missing-field-initializers", "-pedantic", "-Werror"])
+        .args(["-shared", "-fPIC"])
         .arg("-I")
         .arg(include_dir())
         .arg("-o")
