@@ -141,7 +141,11 @@ fn cov_takes_a_percentage_and_a_bare_30_says_how() {
 fn sweep_tables_show_values_in_the_units_written() {
     let dir = temp_dir("sweep");
     let text = BASE
-        .replacen("  choose mat.thickness 40mm 50mm\n", "  sweep mat.s 10MN/m3..40MN/m3 steps=2\n  sweep mat.thickness 25mm..50mm steps=2\n", 1)
+        .replacen(
+            "  choose mat.thickness 40mm 50mm\n",
+            "  sweep mat.s 10MN/m3..40MN/m3 steps=2\n  sweep mat.thickness 25mm..50mm steps=2\n",
+            1,
+        )
         .replacen("limit 60dBA transfer=building\n", "", 1);
     let path = write(&dir, "s.tvl", &text);
     let (code, out, err) = run(&["solve", path.to_str().unwrap()]);

@@ -1405,11 +1405,17 @@ fn lower_track(
                 // A `spread` that stands but did not check has its own error.
                 if needs && spread_span.is_none() && !broken_before(s.span) && !spread_reported {
                     spread_reported = true;
-                    let d = Diagnostic::new(Code::Structure, at, format!("{owner} needs the load spreading, but no `spread` stands before it"))
-                        .with_label("area unknown here");
+                    let d = Diagnostic::new(
+                        Code::Structure,
+                        at,
+                        format!("{owner} needs the load spreading, but no `spread` stands before it"),
+                    )
+                    .with_label("area unknown here");
                     // A `spread` further down acts only on what follows it.
                     let later = block.body.iter().find_map(|i| match i {
-                        Item::Stmt(Stmt { kind: StmtKind::Spread { .. }, span }) if span.start > s.span.start => Some(*span),
+                        Item::Stmt(Stmt { kind: StmtKind::Spread { .. }, span }) if span.start > s.span.start => {
+                            Some(*span)
+                        }
                         _ => None,
                     });
                     cx.push(match later {

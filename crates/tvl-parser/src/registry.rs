@@ -293,7 +293,8 @@ mod src {
         "the paper's Tables 1 and 2 (40 mm, 85 mm; 20, 24 MN/m3) and ballast-mat datasheets (static bed modulus 0.01–0.3 N/mm3)";
     pub const PADS: &str = "Thompson, Railway Noise and Vibration (rail pads about 50–1000 MN/m)";
     pub const ESVELD: &str = "Esveld, Modern Railway Track (sleepers, ballast and subgrade)";
-    pub const ROCK: &str = "Thompson, Railway Noise and Vibration (rock and stiff soil; hard rock about 2700 kg/m3, 5000 m/s)";
+    pub const ROCK: &str =
+        "Thompson, Railway Noise and Vibration (rock and stiff soil; hard rock about 2700 kg/m3, 5000 m/s)";
     pub const CONTACT: &str = "Thompson, Railway Noise and Vibration (Hertzian contact about 1–1.5 GN/m)";
     pub const GRID: &str = "tvl's own advice: a grid fine enough to resolve 15 % damped resonances";
 }
@@ -345,7 +346,12 @@ impl Registry {
             name: "mass".into(),
             doc: "a lumped mass on the current node (a sleeper, a rail); adds no node".into(),
             reference: None,
-            params: vec![ParamSchema::q("mass", D::MASS, "mass").non_negative().typical(10.0, 10_000.0, "kg", src::ESVELD)],
+            params: vec![ParamSchema::q("mass", D::MASS, "mass").non_negative().typical(
+                10.0,
+                10_000.0,
+                "kg",
+                src::ESVELD,
+            )],
             alternatives: vec![],
             has_thickness: false,
             needs_spread: NeedsSpread::Never,
@@ -399,9 +405,12 @@ impl Registry {
             reference: Some("eq. (1), Fig. 2(a)".into()),
             params: vec![
                 ParamSchema::q("thickness", D::LENGTH, "mat thickness").positive().typical(5.0, 200.0, "mm", src::MATS),
-                ParamSchema::q("s", D::BED_MODULUS, "bed modulus (static stiffness per area)")
-                    .positive()
-                    .typical(2.0, 500.0, "MN/m3", src::MATS),
+                ParamSchema::q("s", D::BED_MODULUS, "bed modulus (static stiffness per area)").positive().typical(
+                    2.0,
+                    500.0,
+                    "MN/m3",
+                    src::MATS,
+                ),
                 ParamSchema::q("k", D::STIFFNESS, "total static stiffness").positive().typical(
                     1.0,
                     10_000.0,
@@ -463,9 +472,12 @@ impl Registry {
                     "MPa",
                     "the paper's Table 1 (160, 200 MPa) and Esveld, Modern Railway Track (soils to concrete)",
                 ),
-                ParamSchema::q("cp", D::VELOCITY, "compressional wave speed: E = ρ cp²")
-                    .positive()
-                    .typical(50.0, 5000.0, "m/s", src::ESVELD),
+                ParamSchema::q("cp", D::VELOCITY, "compressional wave speed: E = ρ cp²").positive().typical(
+                    50.0,
+                    5000.0,
+                    "m/s",
+                    src::ESVELD,
+                ),
                 damp[0].clone(),
                 damp[1].clone(),
                 ParamSchema {
@@ -477,7 +489,12 @@ impl Registry {
                         "number of equal slices, each with its own area",
                     )
                     .default(1.0)
-                    .typical(1.0, 200.0, "", "tvl's own advice: slices thinner than a tenth of a wavelength")
+                    .typical(
+                        1.0,
+                        200.0,
+                        "",
+                        "tvl's own advice: slices thinner than a tenth of a wavelength",
+                    )
                 },
             ],
             alternatives: vec![alt(&[&["E"], &["cp"]], true), alt(&[&["damp"], &["loss"]], false)],

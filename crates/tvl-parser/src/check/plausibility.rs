@@ -186,18 +186,14 @@ pub(super) fn derived(model: &ir::Model, tree: &SyntaxTree, cx: &mut Cx) {
             continue;
         };
         let end = block.close.map_or_else(
-            || {
-                block
-                    .body
-                    .last()
-                    .map_or(header.end, |i| if let Item::Stmt(s) = i { s.span.end } else { header.end })
-            },
+            || block.body.last().map_or(header.end, |i| if let Item::Stmt(s) = i { s.span.end } else { header.end }),
             |c| c.end,
         );
         let inside = Span::new(header.start, end);
-        let reported = cx.diags.iter().any(|d| {
-            d.code == Code::WarnImplausible && d.span.start >= inside.start && d.span.end <= inside.end
-        });
+        let reported = cx
+            .diags
+            .iter()
+            .any(|d| d.code == Code::WarnImplausible && d.span.start >= inside.start && d.span.end <= inside.end);
         if reported {
             continue;
         }
@@ -231,12 +227,7 @@ fn value_span(block: &crate::syntax::TrackBlock, stmt: Span, key: &str) -> Span 
     stmt
 }
 
-fn depth_and_footprint(
-    track: &ir::Track,
-    block: &crate::syntax::TrackBlock,
-    cx: &Cx,
-    out: &mut Vec<Diagnostic>,
-) {
+fn depth_and_footprint(track: &ir::Track, block: &crate::syntax::TrackBlock, cx: &Cx, out: &mut Vec<Diagnostic>) {
     let span_of = |id: ir::SourceId| cx.sources.get(id.0 as usize).copied().unwrap_or_default();
     let depth: f64 = track.components.iter().map(|c| c.kind.thickness()).sum();
     let thickest = track
