@@ -77,10 +77,13 @@ pub enum Code {
     /// Two compared tracks excited at different nodes or by loads of a
     /// different shape: the insertion loss compares different excitations.
     WarnDifferentExcitation,
+    /// A value outside its parameter's typical range, or a model whose values
+    /// are each fine but cannot be meant together (a chain deeper than 20 m).
+    WarnImplausible,
 }
 
 impl Code {
-    pub const ALL: [Code; 20] = [
+    pub const ALL: [Code; 21] = [
         Code::Syntax,
         Code::Unit,
         Code::Dimension,
@@ -103,6 +106,7 @@ impl Code {
         Code::WarnDuplicateChoice,
         Code::WarnPartialBand,
         Code::WarnDifferentExcitation,
+        Code::WarnImplausible,
     ];
 
     pub fn as_str(&self) -> &'static str {
@@ -129,6 +133,7 @@ impl Code {
             Code::WarnDuplicateChoice => "tvl::warning::duplicate_choice",
             Code::WarnPartialBand => "tvl::warning::partial_band",
             Code::WarnDifferentExcitation => "tvl::warning::different_excitation",
+            Code::WarnImplausible => "tvl::warning::implausible",
         }
     }
 
