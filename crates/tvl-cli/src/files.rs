@@ -27,8 +27,11 @@ pub fn load(path: &Path, registry: &Registry, plugins: Plugins<'_>) -> Result<So
     Ok(Source { name, text, checked, dir })
 }
 
-/// Largest .tvl file read, bytes (the hostile-input tests check 10 MB files).
-const MAX_INPUT: u64 = 256 << 20;
+/// Largest .tvl file read, bytes: checking takes 25–80 bytes of memory per
+/// byte of text (a file of short `mass` lines is the worst measured: 1.3 GB
+/// for 16 MB), so 12 MB stay below 1 GB (docs/performance.md; the
+/// hostile-input tests check 10 MB files).
+pub const MAX_INPUT: u64 = 12 << 20;
 
 /// Reads a .tvl file: a regular file (or a fifo such as `<(…)`, read to its
 /// end) of at most [`MAX_INPUT`] bytes; a device such as `/dev/zero` is refused.

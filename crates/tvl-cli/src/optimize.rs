@@ -24,10 +24,6 @@ use crate::output;
 /// sampling (docs/language.md).
 pub const MAX_DESIGNS: usize = 10_000;
 
-/// Most element-frequency evaluations one `tvl optimize` run may ask for
-/// (about two minutes on two cores at the measured 100–130 M/s per core).
-const MAX_WORK: usize = 20_000_000_000;
-
 #[derive(Args, Debug)]
 pub struct OptimizeArgs {
     /// The .tvl file with `choose`, `cost` and `limit` statements.
@@ -82,59 +78,13 @@ pub fn run(args: &OptimizeArgs, env: &crate::Env) -> u8 {
         eprintln!("tvl: {}: `tvl optimize` needs a `limit` statement (e.g. `limit 32dBA transfer=NAME`)", src.name);
         return 2;
     }
-    // Designs per track: the product of its choices' value counts.
-    let mut jobs: Vec<(usize, Vec<usize>)> = Vec::new();
-    let mut total: usize = 0;
-    for ti in 0..model.tracks.len() {
-        let counts: Vec<usize> = model.choices.iter().filter(|c| c.track == ti).map(|c| c.values.len()).collect();
-        let n = counts.iter().try_fold(1usize, |a, &c| a.checked_mul(c)).unwrap_or(usize::MAX);
-        total = total.saturating_add(n);
-        // The work, estimated on the track as written: designs × element-frequencies.
-        let t = &model.tracks[ti];
-        let per_design = t.nodes.len().saturating_sub(1).saturating_mul(t.grid.len());
-        let work = n.saturating_mul(per_design);
-        let refusal = if total > MAX_DESIGNS {
-            let shown = if n == usize::MAX { "more than 1.8e19".to_string() } else { n.to_string() };
-            Some((
-                format!("the choices form more than {MAX_DESIGNS} designs (track `{}` alone: {shown})", t.name),
-                "too many combinations",
-                format!(
-                    "tvl optimize searches exhaustively, at most {MAX_DESIGNS} designs, and does not sample: \
-                     drop alternatives, or split the file"
-                ),
-            ))
-        } else if work > MAX_WORK {
-            Some((
-                format!(
-                    "track `{}`: {n} designs × {per_design} element-frequencies each is {:.1e} evaluations, more \
-                     than {:.0e} (minutes of work)",
-                    t.name, work as f64, MAX_WORK as f64
-                ),
-                "too much work",
-                "use fewer alternatives, sublayers or frequencies (a coarser grid finds the design; check it finely)"
-                    .to_string(),
-            ))
-        } else {
-            None
-        };
-        if let Some((message, label, help)) = refusal {
-            let at =
-                model.choices.iter().find(|c| c.track == ti).map(|c| src.checked.span_of(c.source)).unwrap_or_default();
-            let d = Diagnostic::new(Code::Range, at, message).with_label(label).with_help(help);
+    let jobs = match design_jobs(&src, model) {
+        Ok(jobs) => jobs,
+        Err(d) => {
             files::report(&src, std::slice::from_ref(&d));
             return 1;
         }
-        for k in 0..n {
-            // Mixed radix, the first `choose` varying slowest.
-            let mut idx = vec![0; counts.len()];
-            let mut rest = k;
-            for (j, &c) in counts.iter().enumerate().rev() {
-                idx[j] = rest % c;
-                rest /= c;
-            }
-            jobs.push((ti, idx));
-        }
-    }
+    };
 
     let bar = ProgressBar::with_draw_target(Some(jobs.len() as u64), ProgressDrawTarget::hidden());
     if std::io::stderr().is_terminal() {
@@ -197,9 +147,145 @@ pub fn run(args: &OptimizeArgs, env: &crate::Env) -> u8 {
     }
 }
 
-/// The file's text with design `idx` of track `ti` written in and every
-/// `choose` line removed.
-pub fn variant_text(src: &Source, model: &Model, ti: usize, idx: &[usize]) -> String {
+/// The work guard: every design of every track, as (track, index of each of
+/// its `choose` values), or the `tvl::too_large` refusal when they are more
+/// than [`MAX_DESIGNS`] or their work is above the command line's limit
+/// ([`tvl_parser::budget`]), counted before any design is listed. The refusal
+/// stands at the first `choose` of the track that passes the limit and names
+/// it.
+fn design_jobs(src: &Source, model: &Model) -> Result<Vec<(usize, Vec<usize>)>, Diagnostic> {
+    use tvl_parser::budget;
+    let limits = budget::Limits::CLI;
+    let designs: Vec<budget::Designs> = (0..model.tracks.len()).map(|ti| budget::designs(model, ti)).collect();
+    let first_choose = |ti: usize| {
+        model
+            .choices
+            .iter()
+            .find(|c| c.track == ti)
+            .map_or_else(|| src.checked.span_of(model.tracks[ti].source), |c| src.checked.span_of(c.source))
+    };
+    let total = designs.iter().fold(0usize, |a, d| a.saturating_add(d.count.unwrap_or(usize::MAX)));
+    if total > MAX_DESIGNS {
+        // The track whose choices drive it: the one with the most designs.
+        let (ti, d) = designs
+            .iter()
+            .enumerate()
+            .max_by_key(|(i, d)| (d.count.unwrap_or(usize::MAX), std::cmp::Reverse(*i)))
+            .expect("a checked model has a track");
+        let shown = d.count.map_or_else(|| "more than 1.8e19".to_string(), |n| n.to_string());
+        let of = if d.count != Some(total) && total < usize::MAX {
+            format!(" of the file's {total}")
+        } else {
+            String::new()
+        };
+        return Err(Diagnostic::new(
+            Code::TooLarge,
+            first_choose(ti),
+            format!(
+                "the choices form more than {MAX_DESIGNS} designs (track `{}`: {shown}{of})",
+                model.tracks[ti].name
+            ),
+        )
+        .with_label("too many combinations")
+        .with_help(format!(
+            "tvl optimize searches exhaustively, at most {MAX_DESIGNS} designs, and does not sample: \
+             drop alternatives, or split the file"
+        )));
+    }
+    let mut work = 0.0;
+    for (ti, d) in designs.iter().enumerate() {
+        let t = &model.tracks[ti];
+        work += d.element_frequencies;
+        if work > limits.work {
+            let n = d.count.unwrap_or(usize::MAX);
+            let w = budget::Work { elements: d.max_elements, frequencies: t.grid.len(), points: 1, designs: n };
+            let mut diag = budget::too_much_work(
+                &t.name,
+                &w,
+                &limits,
+                first_choose(ti),
+                "too much work",
+                "use fewer alternatives, sublayers or frequencies (a coarser grid finds the design; check it finely)",
+            );
+            diag.message = format!(
+                "optimizing track `{}`: {n} designs of up to {} elements × {} frequencies are {} element-frequencies \
+                 ({} on two cores), more than the limit of {}",
+                t.name,
+                d.max_elements,
+                t.grid.len(),
+                budget::count(work),
+                budget::duration(work),
+                budget::count(limits.work)
+            );
+            return Err(diag);
+        }
+    }
+    let mut jobs = Vec::with_capacity(total);
+    for ti in 0..model.tracks.len() {
+        let counts: Vec<usize> = model.choices.iter().filter(|c| c.track == ti).map(|c| c.values.len()).collect();
+        let n: usize = counts.iter().product();
+        for k in 0..n {
+            // Mixed radix, the first `choose` varying slowest.
+            let mut idx = vec![0; counts.len()];
+            let mut rest = k;
+            for (j, &c) in counts.iter().enumerate().rev() {
+                idx[j] = rest % c;
+                rest /= c;
+            }
+            jobs.push((ti, idx));
+        }
+    }
+    Ok(jobs)
+}
+
+/// What a design is checked as: the file's text with design `idx` of track
+/// `ti` written in, every `choose` line removed, and without the other
+/// tracks, the `compare` statements and the `sweep` statements, so that a design
+/// costs the check of its own track, not of the whole file (its track is
+/// then the model's first).
+pub fn design_text(src: &Source, model: &Model, ti: usize, idx: &[usize]) -> String {
+    use tvl_parser::syntax::{Item, StmtKind};
+    let mut cut: Vec<(usize, usize)> = Vec::new();
+    let mut track = 0;
+    for item in &src.checked.tree.items {
+        match item {
+            Item::Track(b) => {
+                if track != ti {
+                    cut.push((b.header.start, b.close.map_or(src.text.len(), |c| c.end)));
+                } else {
+                    for inner in &b.body {
+                        if let Item::Stmt(st) = inner {
+                            if matches!(st.kind, StmtKind::Sweep { .. }) {
+                                cut.push((st.span.start, st.span.end));
+                            }
+                        }
+                    }
+                }
+                track += 1;
+            }
+            Item::Stmt(st) if matches!(st.kind, StmtKind::Compare { .. }) => cut.push((st.span.start, st.span.end)),
+            Item::Stmt(_) => {}
+        }
+    }
+    let inside = |a: usize, b: usize| cut.iter().any(|&(s, e)| s <= a && b <= e);
+    let mut edits: Vec<(usize, usize, String)> =
+        variant_edits(src, model, ti, idx).into_iter().filter(|e| !inside(e.0, e.1)).collect();
+    edits.extend(cut.iter().map(|&(a, b)| (a, b, String::new())));
+    apply(&src.text, edits)
+}
+
+/// Applies (start, end, replacement) edits that do not overlap, from the back.
+fn apply(text: &str, mut edits: Vec<(usize, usize, String)>) -> String {
+    edits.sort_by_key(|e| std::cmp::Reverse((e.0, e.1)));
+    let mut out = text.to_string();
+    for (a, b, r) in edits {
+        out.replace_range(a..b, &r);
+    }
+    out
+}
+
+/// The edits that write design `idx` of track `ti` in and remove every `choose` line.
+fn variant_edits(src: &Source, model: &Model, ti: usize, idx: &[usize]) -> Vec<(usize, usize, String)> {
     // (start, end, replacement), applied from the back.
     let mut edits: Vec<(usize, usize, String)> = Vec::new();
     for c in &model.choices {
@@ -225,16 +311,11 @@ pub fn variant_text(src: &Source, model: &Model, ti: usize, idx: &[usize]) -> St
         let text = format!("{param}={}", c.values_text[idx[j]]);
         edits.push((t.start, t.end, if c.replace { text } else { format!(" {text}") }));
     }
-    edits.sort_by_key(|e| std::cmp::Reverse((e.0, e.1)));
-    let mut out = src.text.clone();
-    for (a, b, r) in edits {
-        out.replace_range(a..b, &r);
-    }
-    out
+    edits
 }
 
 fn evaluate(src: &Source, model: &Model, ti: usize, idx: &[usize]) -> Result<Design, (String, Vec<Diagnostic>)> {
-    let text = variant_text(src, model, ti, idx);
+    let text = design_text(src, model, ti, idx);
     // The registry already holds the kinds of the file's plugins.
     let checked = tvl_parser::check_in(
         &text,
@@ -245,32 +326,12 @@ fn evaluate(src: &Source, model: &Model, ti: usize, idx: &[usize]) -> Result<Des
     let Some(m) = checked.model.as_ref() else {
         return Err((text, checked.diagnostics));
     };
-    // Only track `ti`: a model of that one track.
+    // The design text holds track `ti` alone: a model of that one track.
+    debug_assert_eq!(m.tracks.len(), 1);
     let mut one = m.clone();
-    one.tracks = vec![m.tracks[ti].clone()];
     one.comparisons.clear();
     one.sweeps.clear();
     one.choices.clear();
-    one.excitations = m
-        .excitations
-        .iter()
-        .filter(|e| e.track == ti)
-        .cloned()
-        .map(|mut e| {
-            e.track = 0;
-            e
-        })
-        .collect();
-    one.costs = m
-        .costs
-        .iter()
-        .filter(|c| c.track == ti)
-        .copied()
-        .map(|mut c| {
-            c.track = 0;
-            c
-        })
-        .collect();
     let full = one.excitations.iter().any(|e| matches!(e.kind, ExcitationKind::Roughness { .. }));
     let options = tvl_solver::SolveOptions { threads: std::num::NonZeroUsize::MIN };
     let solved = if full { tvl_solver::solve_model(&one) } else { tvl_solver::solve_model_bands(&one, options) };

@@ -55,23 +55,21 @@ pub enum Quantity {
     Acc,
 }
 
-/// Complex values (nodes × frequencies over all tracks) an output that keeps
-/// every node at every frequency may hold: about 160 MB of spectra, and a JSON
-/// or CSV text of about 0.5 GB.
-pub const MAX_SPECTRA_VALUES: usize = 10_000_000;
-
-/// Refuses a solve that would keep more than [`MAX_SPECTRA_VALUES`] node
-/// values, naming what asked for them and what to do instead.
+/// Refuses a solve that would keep more than
+/// [`tvl_parser::budget::MAX_SPECTRA_VALUES`] node values, naming what asked
+/// for them, the memory they take and what to do instead.
 pub fn spectra_fit(model: &tvl_parser::ir::Model, what: &str) -> Result<(), String> {
-    let values: usize =
-        model.tracks.iter().map(|t| t.nodes.len().saturating_mul(t.grid.len())).fold(0, usize::saturating_add);
-    if values <= MAX_SPECTRA_VALUES {
+    use tvl_parser::budget;
+    let values = budget::spectra_values(model);
+    if values <= budget::MAX_SPECTRA_VALUES {
         return Ok(());
     }
     Err(format!(
-        "{what} keeps every node at every frequency: {values} values ({} MB), above the limit of {MAX_SPECTRA_VALUES}; \
+        "{what} keeps every node at every frequency: {} values (about {} in memory), above the limit of {}; \
          write the band table (`--format table`, or `--format csv --bands`), or use fewer frequencies or sublayers",
-        values.saturating_mul(16) >> 20
+        budget::count(values),
+        budget::bytes(values * budget::JSON_BYTES_PER_VALUE),
+        budget::count(budget::MAX_SPECTRA_VALUES)
     ))
 }
 

@@ -14,7 +14,7 @@ use tvl_solver::{SolveError, SolveOptions, SweepSolution};
 /// Solve every sweep of the model, with a progress bar on standard error when
 /// it is a terminal and the work lasts more than about a second.
 pub fn solve_all(model: &Model) -> Result<Vec<SweepSolution>, SolveError> {
-    let total: usize = model.sweeps.iter().map(|s| s.variants.len()).sum();
+    let total: usize = model.sweeps.iter().map(|s| s.len()).sum();
     let bar = ProgressBar::with_draw_target(Some(total as u64), ProgressDrawTarget::hidden());
     bar.set_style(
         ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} points, {eta} left")
@@ -36,7 +36,7 @@ pub fn solve_all(model: &Model) -> Result<Vec<SweepSolution>, SolveError> {
             bar.set_position(before + done as u64);
         };
         out.push(tvl_solver::solve_sweep(model, sweep, SolveOptions::default(), &progress)?);
-        before += sweep.variants.len() as u64;
+        before += sweep.len() as u64;
     }
     bar.finish_and_clear();
     Ok(out)

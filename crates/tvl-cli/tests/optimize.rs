@@ -152,6 +152,12 @@ fn too_much_work_is_refused_before_it_starts() {
     let out = tvl().arg("optimize").arg(&path).output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains("9600 designs") && err.contains("more than 2e10 (minutes of work)"), "{err}");
+    assert!(
+        err.contains("9600 designs")
+            && err.contains("element-frequencies")
+            && err.contains("more than the limit of 5.0e9"),
+        "{err}"
+    );
+    assert!(err.contains("tvl::too_large") && err.contains("track `"), "{err}");
     assert!(start.elapsed() < std::time::Duration::from_secs(10), "refused only after {:?}", start.elapsed());
 }

@@ -8,6 +8,7 @@ use std::f64::consts::PI;
 /// Names a node may not take: its CSV columns would be the floor's.
 const FLOOR_COLUMNS: [&str; 2] = ["floor_force", "floor_velocity"];
 
+use crate::budget::{self, Limits};
 use crate::diagnostic::{closest, Code, Diagnostic, Span};
 use crate::ir::{self, Bands, ComponentKind, Coupling, Grid, MatMass, SourceId, Stiffness};
 use crate::registry::{KindSchema, NeedsSpread, Origin, ParamSchema, ParamType, Registry};
@@ -71,6 +72,19 @@ pub fn check(source: &str, registry: &Registry, plugins: Plugins<'_>) -> Checked
 /// Check a whole file that lives in folder `dir`: `file="…"` values are read
 /// relative to it. Without a folder, a `file=` value is an error.
 pub fn check_in(source: &str, registry: &Registry, plugins: Plugins<'_>, dir: Option<&std::path::Path>) -> Checked {
+    check_limited(source, registry, plugins, dir, &Limits::CLI)
+}
+
+/// [`check_in`] within `limits` (the language server's are tighter): a file
+/// that asks for more elements, work or memory gets a `tvl::too_large` error
+/// before it is built ([`crate::budget`]).
+pub fn check_limited(
+    source: &str,
+    registry: &Registry,
+    plugins: Plugins<'_>,
+    dir: Option<&std::path::Path>,
+    limits: &Limits,
+) -> Checked {
     let source = syntax::without_bom(source);
     let source = source.as_ref();
     let (tree, mut diags) = syntax::parse(source);
@@ -83,6 +97,10 @@ pub fn check_in(source: &str, registry: &Registry, plugins: Plugins<'_>, dir: Op
         dir: dir.map(std::path::Path::to_path_buf),
         profiles: HashMap::new(),
         profile_layers: Vec::new(),
+        limits: *limits,
+        elements: 0,
+        work: 0.0,
+        memory: 0.0,
     };
     load_plugins(&tree, &mut registry, plugins, &mut cx);
     let model = lower(&tree, &registry, &mut cx);
@@ -110,6 +128,14 @@ struct Cx {
     profiles: HashMap<String, (Option<profile::Profile>, Span)>,
     /// The layers with `E=PROFILE`, by their statement's source.
     profile_layers: Vec<(SourceId, profile::Pending)>,
+    /// What this check may build, and what the file asks for so far.
+    limits: Limits,
+    /// Elements of the tracks lowered so far.
+    elements: usize,
+    /// Element-frequencies of solving the tracks (and sweeps) lowered so far.
+    work: f64,
+    /// Bytes of the sweep points lowered so far, and of their results.
+    memory: f64,
 }
 
 impl Cx {
@@ -333,6 +359,36 @@ fn lower(tree: &SyntaxTree, registry: &Registry, cx: &mut Cx) -> Option<ir::Mode
                 }
                 comparisons.push(ir::Comparison { track: ti, reference: r, source });
             }
+        }
+    }
+    // A swept track's results grow with the comparisons it is in.
+    if ok {
+        for sw in &sweeps {
+            let compared = comparisons.iter().filter(|c| c.track == sw.track).count();
+            if compared == 0 {
+                continue;
+            }
+            let bands = tracks[sw.track].bands.len();
+            let more =
+                sw.len() as f64 * (budget::sweep_result_bytes(bands, compared) - budget::sweep_result_bytes(bands, 0));
+            if cx.memory + more > cx.limits.memory {
+                let span = cx.sources[sw.source.0 as usize];
+                cx.push(budget::too_much_memory(
+                    &format!(
+                        "the sweep of track `{}` ({} points, compared against {compared} tracks)",
+                        tracks[sw.track].name,
+                        sw.len()
+                    ),
+                    cx.memory + more,
+                    &cx.limits,
+                    span,
+                    "this sweep",
+                    "use fewer `steps` or comparisons, or split the study into several files",
+                ));
+                ok = false;
+                break;
+            }
+            cx.memory += more;
         }
     }
     let (transfers, limit) = levels::lower_levels(&level_stmts, &tree.broken_transfers, ok.then_some(&tracks[..]), cx);
@@ -1223,6 +1279,11 @@ fn lower_track(
     // Whether a broken line (a syntax error) stands before `span`: the missing
     // `spread` may be on it.
     let broken_before = |span: Span| block.broken.iter().any(|b| b.start < span.start);
+    // Elements of this track, the component with the most, and whether the
+    // file's element limit was passed in it.
+    let mut track_elements = 0usize;
+    let mut heaviest: (Span, usize) = (header_span, 0);
+    let mut elements_refused = false;
 
     for item in &block.body {
         let s = match item {
@@ -1380,6 +1441,31 @@ fn lower_track(
                 if let Some(p) = pending {
                     cx.profile_layers.push((src, p));
                 }
+                // The elements of every track so far: refused before its nodes are built.
+                let add = ck.added_nodes();
+                track_elements = track_elements.saturating_add(add);
+                if add > heaviest.1 {
+                    heaviest = (at, add);
+                }
+                if !elements_refused && cx.elements.saturating_add(track_elements) > cx.limits.elements {
+                    elements_refused = true;
+                    ok = false;
+                    let have = cx.elements.saturating_add(track_elements);
+                    cx.push(
+                        Diagnostic::new(
+                            Code::TooLarge,
+                            at,
+                            format!(
+                                "the file reaches {have} elements (nodes − 1) here, more than the limit of {}: \
+                                 about {} to check",
+                                cx.limits.elements,
+                                budget::bytes(have as f64 * budget::BYTES_PER_NODE)
+                            ),
+                        )
+                        .with_label("the limit is passed here")
+                        .with_help("use fewer `sublayers` or components (a few hundred slices resolve a layer), or split the file"),
+                    );
+                }
                 comp_values.push((v, schema, at));
                 components.push((
                     ir::Component { name: name.text.clone(), source: src, node: 0, kind: ck },
@@ -1492,6 +1578,36 @@ fn lower_track(
     if ok {
         let span = bspan.or(gspan).unwrap_or(header_span);
         ok &= check_bands_cover(&grid, &bands, span, gspan, cx);
+    }
+
+    if elements_refused {
+        // Its nodes are not built.
+        return None;
+    }
+    cx.elements = cx.elements.saturating_add(track_elements);
+    if ok {
+        let work = budget::Work { elements: track_elements, frequencies: grid.len(), points: 1, designs: 1 };
+        let ef = work.element_frequencies();
+        if cx.work + ef > cx.limits.work {
+            // At what drives it: the grid when it has more points than the track has elements.
+            let (at, label, help) = match gspan {
+                Some(g) if grid.len() >= track_elements => (
+                    g,
+                    "this grid",
+                    "use fewer frequency points (a band result needs a few points per band), or fewer tracks",
+                ),
+                _ => {
+                    (heaviest.0, "the most elements", "use fewer `sublayers` or components, or fewer frequency points")
+                }
+            };
+            let mut d = budget::too_much_work(track_name, &work, &cx.limits, at, label, help);
+            if cx.work > 0.0 {
+                d.message += &format!(" (with the tracks above: {})", budget::count(cx.work + ef));
+            }
+            cx.push(d);
+            ok = false;
+        }
+        cx.work += ef;
     }
 
     ok &= profile::resolve(&mut components, spread.as_ref(), cx);
@@ -1832,36 +1948,81 @@ fn lower_sweeps(
         return Some(None);
     }
     let total = total.unwrap_or(0);
+    // Work and memory, refused before any point is made.
+    let work = budget::Work {
+        elements: track.nodes.len().saturating_sub(1),
+        frequencies: track.grid.len(),
+        points: total,
+        designs: 1,
+    };
+    let ef = work.element_frequencies();
+    // The work of the file's other tracks (this one's solve as written is its own).
+    let own = budget::Work { points: 1, ..work }.element_frequencies();
+    let others = cx.work - own;
+    if cx.work + ef > cx.limits.work {
+        let mut d = budget::too_much_work(
+            &track.name,
+            &work,
+            &cx.limits,
+            span,
+            "this sweep",
+            "use fewer `steps` (a coarse sweep finds the region; sweep it again finely), or fewer sublayers or \
+             frequency points",
+        );
+        if others > 0.0 {
+            d.message += &format!(" (with the tracks above: {})", budget::count(cx.work + ef));
+        }
+        cx.push(d);
+        return Some(None);
+    }
+    let mut touched: Vec<usize> = axes.iter().map(|a| a.component).collect();
+    touched.sort_unstable();
+    touched.dedup();
+    let per_point =
+        budget::sweep_point_bytes(axes.len(), touched.len()) + budget::sweep_result_bytes(track.bands.len(), 0);
+    let need = total as f64 * per_point;
+    if cx.memory + need > cx.limits.memory {
+        cx.push(budget::too_much_memory(
+            &format!("the sweep of track `{}` ({total} points)", track.name),
+            cx.memory + need,
+            &cx.limits,
+            span,
+            "this sweep",
+            "use fewer `steps`, or split the study into several files",
+        ));
+        return Some(None);
+    }
+    cx.work += ef;
+    cx.memory += need;
+    for &ci in &touched {
+        let src = track.components[ci].source;
+        if cx.profile_layers.iter().any(|(s, _)| *s == src) {
+            cx.push(
+                Diagnostic::new(
+                    Code::Structure,
+                    span,
+                    format!("`{}` takes its E from a `profile`: it cannot be swept", track.components[ci].name),
+                )
+                .with_label("profiled layer")
+                .with_help("sweep a layer with a plain `E=…`, or write one track per value"),
+            );
+            return Some(None);
+        }
+    }
     let mut points = Vec::with_capacity(total);
-    let mut variants = Vec::with_capacity(total);
+    let mut kinds = Vec::with_capacity(total);
+    let mut pick = vec![0usize; axes.len()];
     for idx in 0..total {
         // Mixed radix: the first axis varies slowest.
         let mut rem = idx;
-        let mut pick = vec![0usize; axes.len()];
         for (k, a) in axes.iter().enumerate().rev() {
             pick[k] = rem % a.values.len();
             rem /= a.values.len();
         }
         let point: Vec<f64> = axes.iter().zip(&pick).map(|(a, &i)| a.values[i]).collect();
-        let mut variant = track.clone();
-        let mut touched: Vec<usize> = axes.iter().map(|a| a.component).collect();
-        touched.sort_unstable();
-        touched.dedup();
-        for ci in touched {
+        let mut changed = Vec::with_capacity(touched.len());
+        for &ci in &touched {
             let (values, schema, at) = &comp_values[ci];
-            let src = variant.components[ci].source;
-            if cx.profile_layers.iter().any(|(s, _)| *s == src) {
-                cx.push(
-                    Diagnostic::new(
-                        Code::Structure,
-                        span,
-                        format!("`{}` takes its E from a `profile`: it cannot be swept", variant.components[ci].name),
-                    )
-                    .with_label("profiled layer")
-                    .with_help("sweep a layer with a plain `E=…`, or write one track per value"),
-                );
-                return Some(None);
-            }
             let mut v = values.clone();
             for (a, &x) in axes.iter().zip(&point) {
                 if a.component == ci {
@@ -1870,19 +2031,20 @@ fn lower_sweeps(
                 }
             }
             match build_kind(schema, &v, cx, *at) {
-                Some(kind) => variant.components[ci].kind = kind,
+                Some(kind) => changed.push(kind),
                 None => return Some(None),
             }
         }
         points.push(point);
-        variants.push(variant);
+        kinds.push(changed);
     }
     let source = cx.source(span);
     Some(Some(ir::Sweep {
         track: usize::MAX,
         parameters: axes.into_iter().map(|a| a.name).collect(),
         values: points,
-        variants,
+        components: touched,
+        kinds,
         source,
     }))
 }

@@ -60,6 +60,9 @@ pub enum Code {
     Frequency,
     Plugin,
     Singular,
+    /// The work or memory a file asks for is above a documented limit
+    /// (crate::budget).
+    TooLarge,
     /// `damp` above 0.5.
     WarnHighDamping,
     /// A `layer` with `rho` below 1 kg/m³ (the paper's "nearly massless ballast").
@@ -69,7 +72,7 @@ pub enum Code {
 }
 
 impl Code {
-    pub const ALL: [Code; 18] = [
+    pub const ALL: [Code; 19] = [
         Code::Syntax,
         Code::Unit,
         Code::Dimension,
@@ -85,6 +88,7 @@ impl Code {
         Code::Frequency,
         Code::Plugin,
         Code::Singular,
+        Code::TooLarge,
         Code::WarnHighDamping,
         Code::WarnNearlyMassless,
         Code::WarnPluginNotLoaded,
@@ -107,6 +111,7 @@ impl Code {
             Code::Frequency => "tvl::frequency",
             Code::Plugin => "tvl::plugin",
             Code::Singular => "tvl::singular",
+            Code::TooLarge => "tvl::too_large",
             Code::WarnHighDamping => "tvl::warning::high_damping",
             Code::WarnNearlyMassless => "tvl::warning::nearly_massless",
             Code::WarnPluginNotLoaded => "tvl::warning::plugin_not_loaded",

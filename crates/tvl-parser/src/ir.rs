@@ -188,7 +188,9 @@ pub struct Limit {
 
 /// The `sweep COMPONENT.PARAM FROM..TO steps=N [log]` statements of one track,
 /// combined into their full grid. Each grid point is a variant of the track with
-/// those parameter values, checked like any written value.
+/// those parameter values, checked like any written value. A point keeps only
+/// the components it changes; [`Sweep::variant`] makes the whole track when it
+/// is solved, so a sweep of a long chain costs memory per point, not per node.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sweep {
     /// Index of the swept track in [`Model::tracks`].
@@ -198,9 +200,33 @@ pub struct Sweep {
     /// Per grid point, the value of each parameter in SI (the first statement
     /// varies slowest).
     pub values: Vec<Vec<f64>>,
-    /// Per grid point, the track with those values.
-    pub variants: Vec<Track>,
+    /// The components the sweep changes: indices into the track's components,
+    /// ascending.
+    pub components: Vec<usize>,
+    /// Per grid point, the kind of each of [`Sweep::components`] there.
+    pub kinds: Vec<Vec<ComponentKind>>,
     pub source: SourceId,
+}
+
+impl Sweep {
+    /// Number of grid points.
+    pub fn len(&self) -> usize {
+        self.values.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.values.is_empty()
+    }
+
+    /// Point `i` as a whole track: `track` (the swept track as written) with
+    /// the point's components.
+    pub fn variant(&self, track: &Track, i: usize) -> Track {
+        let mut t = track.clone();
+        for (&ci, kind) in self.components.iter().zip(&self.kinds[i]) {
+            t.components[ci].kind = kind.clone();
+        }
+        t
+    }
 }
 
 /// One `track NAME { … }` block: a chain of components from node 0 (top) to the

@@ -8,6 +8,7 @@
 //! knows nothing of solving, and loads no library itself: plugin statements go
 //! through a caller's [`PluginHost`].
 
+pub mod budget;
 pub mod check;
 pub mod diagnostic;
 pub mod format;
@@ -17,7 +18,8 @@ pub mod render;
 pub mod syntax;
 pub mod units;
 
-pub use check::{check, check_in, Checked, PluginHost, Plugins, MAX_GRID_POINTS};
+pub use budget::Limits;
+pub use check::{check, check_in, check_limited, Checked, PluginHost, Plugins, MAX_GRID_POINTS};
 pub use diagnostic::{Code, Diagnostic, Severity, Span};
 pub use registry::Registry;
 

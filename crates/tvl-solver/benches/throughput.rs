@@ -95,7 +95,8 @@ fn sweep(c: &mut Criterion) {
     let sw = &model.sweeps[0];
     let mut g = c.benchmark_group("sweep_1000");
     g.sample_size(10);
-    g.throughput(Throughput::Elements(elements(&sw.variants[0]) * sw.variants[0].grid.len() as u64 * 1000));
+    let first = sw.variant(&model.tracks[sw.track], 0);
+    g.throughput(Throughput::Elements(elements(&first) * first.grid.len() as u64 * 1000));
     for threads in [1usize, 2] {
         g.bench_function(BenchmarkId::new("threads", threads), |b| {
             b.iter(|| solve_sweep(&model, sw, SolveOptions::threads(threads), &|_| {}).unwrap())

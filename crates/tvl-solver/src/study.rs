@@ -67,8 +67,11 @@ pub fn solve_sweep(
             .collect();
         e.at_sweep_point(&values.join(", "), model.tracks[sweep.track].source, sweep.source)
     };
-    let point = |(i, variant): (usize, &tvl_parser::ir::Track)| -> Result<PointResult, SolveError> {
-        let sol = solve_track_floor(variant, one).map_err(|e| at_point(i, e))?;
+    let base = &model.tracks[sweep.track];
+    // Each point's track is made when it is solved, and dropped after.
+    let point = |i: usize| -> Result<PointResult, SolveError> {
+        let variant = sweep.variant(base, i);
+        let sol = solve_track_floor(&variant, one).map_err(|e| at_point(i, e))?;
         let mut ils = Vec::with_capacity(comparisons.len());
         for c in &comparisons {
             let ri = references.binary_search(&c.reference).expect("every reference was solved");
@@ -83,16 +86,16 @@ pub fn solve_sweep(
         })
     };
     let results: Vec<PointResult> = if options.threads.get() == 1 {
-        sweep.variants.iter().enumerate().map(point).collect::<Result<_, _>>()?
+        (0..sweep.len()).map(point).collect::<Result<_, _>>()?
     } else if options.threads.get() == rayon::current_num_threads() {
         // The global pool already has that many threads: no pool to build.
-        sweep.variants.par_iter().enumerate().with_min_len(4).map(point).collect::<Result<_, _>>()?
+        (0..sweep.len()).into_par_iter().with_min_len(4).map(point).collect::<Result<_, _>>()?
     } else {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(options.threads.get())
             .build()
             .map_err(|e| SolveError::InvalidModel { track: String::new(), message: e.to_string() })?;
-        pool.install(|| sweep.variants.par_iter().enumerate().map(point).collect::<Result<_, _>>())?
+        pool.install(|| (0..sweep.len()).into_par_iter().map(point).collect::<Result<_, _>>())?
     };
     let nominal_hz = results.first().map(|r| r.nominal_hz.clone()).unwrap_or_default();
     let mut out = SweepSolution {

@@ -5,8 +5,9 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use lsp_types::Uri;
-use tvl_parser::{check_in, Checked, Plugins, Registry};
+use tvl_parser::{Checked, Plugins, Registry};
 
+use super::analysis::check_document;
 use super::line_index::{Encoding, LineIndex};
 use crate::plugins;
 
@@ -58,9 +59,9 @@ impl World {
             // server's working folder.
             let base = file_path(&uri).and_then(|p| p.parent().map(Path::to_path_buf)).unwrap_or_default();
             let mut host = plugins::FileHost { base, verbose: false };
-            check_in(&text, &self.registry, Plugins::Load(&mut host), dir)
+            check_document(&text, &self.registry, Plugins::Load(&mut host), dir)
         } else {
-            check_in(&text, &self.registry, Plugins::Skip { reason: SKIP_REASON }, dir)
+            check_document(&text, &self.registry, Plugins::Skip { reason: SKIP_REASON }, dir)
         };
         let index = LineIndex::new(&text, self.encoding);
         self.documents.insert(uri.clone(), Document { text, version, index, checked });

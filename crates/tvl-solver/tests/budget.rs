@@ -1,0 +1,167 @@
+//! The work estimate of `tvl_parser::budget` against the work the solver
+//! does: for random chains, grids, sweeps and sublayer counts, the estimate
+//! is within a factor 3 of the element-frequencies counted from the solver's
+//! own plans (elements placed × frequency points, over every track and every
+//! sweep point). And a refused file is refused before it is built: checking
+//! it allocates a small fraction of what the model would take.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use proptest::prelude::*;
+use tvl_parser::{budget, check_limited, Limits, Plugins, Registry};
+use tvl_solver::Plan;
+
+/// Counts the bytes live on the heap and their peak since the last reset.
+struct Counting;
+
+static LIVE: AtomicUsize = AtomicUsize::new(0);
+static PEAK: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let p = unsafe { System.alloc(layout) };
+        if !p.is_null() {
+            let now = LIVE.fetch_add(layout.size(), Ordering::Relaxed) + layout.size();
+            PEAK.fetch_max(now, Ordering::Relaxed);
+        }
+        p
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) };
+        LIVE.fetch_sub(layout.size(), Ordering::Relaxed);
+    }
+}
+
+#[global_allocator]
+static ALLOC: Counting = Counting;
+
+/// The tests of this file run one at a time, so that the peak is one check's.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// A track of `layers` (sublayer counts), an optional mat, a grid of `points`
+/// and a sweep of `steps` points per swept parameter.
+fn model_text(name: &str, layers: &[u32], mat: bool, points: usize, sweeps: &[usize]) -> String {
+    let mut s = format!(
+        "track {name} {{\n  frequency 10Hz..200Hz points={points}\n  mass_spring axle mass=1200kg k=500MN/m damp=10%\n  \
+         mass sleeper mass=300kg\n  spread angle=26.6deg length=2.6m width=0.3m\n"
+    );
+    for (i, n) in layers.iter().enumerate() {
+        s += &format!("  layer l{i} thickness=0.5m rho=1800kg/m3 E=150MPa damp=15% sublayers={n}\n");
+    }
+    if mat {
+        s += "  mat pad thickness=25mm s=20MN/m3 damp=10%\n";
+    }
+    s += "  rock floor rho=2700kg/m3 cp=5000m/s\n  load axle 1kN\n";
+    // One sweep per parameter: the pad's bed modulus, then each layer's E.
+    let mut targets: Vec<String> = Vec::new();
+    if mat {
+        targets.push("pad.s 10MN/m3..40MN/m3".into());
+    }
+    targets.extend((0..layers.len()).map(|i| format!("l{i}.E 100MPa..200MPa")));
+    for (target, steps) in targets.iter().zip(sweeps) {
+        s += &format!("  sweep {target} steps={steps}\n");
+    }
+    s + "}\n"
+}
+
+fn text_of(tracks: &[(Vec<u32>, bool, usize, Vec<usize>)]) -> String {
+    let mut s = String::from("bands third-octave 20Hz..160Hz\n");
+    for (k, (layers, mat, points, sweeps)) in tracks.iter().enumerate() {
+        s += &model_text(&format!("t{k}"), layers, *mat, *points, sweeps);
+    }
+    s
+}
+
+/// The element-frequencies the solver works through: per track and per sweep
+/// point, the elements of its plan × its frequency points.
+fn measured(model: &tvl_parser::ir::Model) -> f64 {
+    let mut total = 0.0;
+    for t in &model.tracks {
+        total += Plan::new(t).unwrap().elements().len() as f64 * t.grid.len() as f64;
+    }
+    for s in &model.sweeps {
+        let base = &model.tracks[s.track];
+        for i in 0..s.len() {
+            let v = s.variant(base, i);
+            total += Plan::new(&v).unwrap().elements().len() as f64 * v.grid.len() as f64;
+        }
+    }
+    total
+}
+
+fn track_strategy() -> impl Strategy<Value = (Vec<u32>, bool, usize, Vec<usize>)> {
+    (prop::collection::vec(1u32..400, 1..4), any::<bool>(), 30usize..400, prop::collection::vec(2usize..12, 0..3))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    #[test]
+    fn the_estimate_is_within_a_factor_three_of_the_solver_s_work(
+        tracks in prop::collection::vec(track_strategy(), 1..3)
+    ) {
+        let _one = serial();
+        let text = text_of(&tracks);
+        let checked = tvl_parser::check(&text, &Registry::builtin(), Plugins::Unsupported);
+        prop_assert!(!checked.has_errors(), "{text}\n{:?}", checked.diagnostics);
+        let model = checked.model.unwrap();
+        let estimate = budget::solve_work(&model);
+        let work = measured(&model);
+        prop_assert!(work > 0.0);
+        let ratio = estimate / work;
+        prop_assert!((1.0 / 3.0..=3.0).contains(&ratio), "estimate {estimate} vs measured {work}\n{text}");
+    }
+
+    #[test]
+    fn a_refused_file_is_refused_before_it_is_built(
+        sublayers in 2000u32..10_000,
+        steps in 20_000usize..100_000,
+        points in 400usize..2000,
+    ) {
+        let _one = serial();
+        let text = text_of(&[(vec![sublayers], true, points, vec![steps])]);
+        // What the model would hold if it were built: a track per point.
+        let would = sublayers as f64 * steps as f64 * budget::BYTES_PER_NODE;
+        PEAK.store(LIVE.load(Ordering::Relaxed), Ordering::Relaxed);
+        let before = LIVE.load(Ordering::Relaxed);
+        let checked = check_limited(&text, &Registry::builtin(), Plugins::Unsupported, None, &Limits::CLI);
+        let peak = PEAK.load(Ordering::Relaxed).saturating_sub(before);
+        let d = checked.diagnostics.iter().find(|d| d.code == tvl_parser::Code::TooLarge);
+        prop_assert!(d.is_some(), "{:?}", checked.diagnostics);
+        let d = d.unwrap();
+        prop_assert!(d.message.contains("element-frequencies") && d.message.contains("sweep points"), "{}", d.message);
+        // The estimate the message states is the product of the counts.
+        let ef = budget::Work { elements: sublayers as usize + 2, frequencies: points, points: steps, designs: 1 };
+        prop_assert!(d.message.contains(&budget::count(ef.element_frequencies())), "{}", d.message);
+        // A thousandth of what the model would take, and below 8 MB.
+        prop_assert!((peak as f64) < 8e6 && (peak as f64) < would / 1000.0, "peak {peak} bytes vs {would}");
+    }
+}
+
+/// The limits themselves: a file just under the work limit checks, one just
+/// over is refused, at the sweep that drives it.
+#[test]
+fn the_work_limit_is_a_sharp_edge() {
+    let _one = serial();
+    // 1 + 1000 + 1 elements (axle spring, slices, pad) × 400 frequencies, for
+    // the track as written and each sweep point.
+    let per_point = 1002.0 * 400.0;
+    let most = (Limits::CLI.work / per_point).floor() as usize - 1;
+    for (steps, refused) in [(most, false), (most + 1, true)] {
+        let text = text_of(&[(vec![1000], true, 400, vec![steps])]);
+        let checked = tvl_parser::check(&text, &Registry::builtin(), Plugins::Unsupported);
+        let too_large: Vec<_> = checked.diagnostics.iter().filter(|d| d.code == tvl_parser::Code::TooLarge).collect();
+        assert_eq!(!too_large.is_empty(), refused, "steps={steps}: {:?}", checked.diagnostics);
+        if refused {
+            let at = checked.diagnostics[0].span;
+            assert!(text[at.start..at.end].starts_with("sweep pad.s"), "{}", &text[at.start..at.end]);
+        } else {
+            assert_eq!(checked.model.unwrap().sweeps[0].len(), steps);
+        }
+    }
+}
