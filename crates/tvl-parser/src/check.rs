@@ -101,6 +101,7 @@ pub fn check_limited(
         elements: 0,
         work: 0.0,
         memory: 0.0,
+        refused: false,
     };
     load_plugins(&tree, &mut registry, plugins, &mut cx);
     let model = lower(&tree, &registry, &mut cx);
@@ -136,6 +137,9 @@ struct Cx {
     work: f64,
     /// Bytes of the sweep points lowered so far, and of their results.
     memory: f64,
+    /// A limit was passed and said so: later tracks that pass it too are
+    /// not built, without another diagnostic.
+    refused: bool,
 }
 
 impl Cx {
@@ -1450,6 +1454,9 @@ fn lower_track(
                 if !elements_refused && cx.elements.saturating_add(track_elements) > cx.limits.elements {
                     elements_refused = true;
                     ok = false;
+                }
+                if elements_refused && !cx.refused {
+                    cx.refused = true;
                     let have = cx.elements.saturating_add(track_elements);
                     cx.push(
                         Diagnostic::new(
@@ -1580,11 +1587,11 @@ fn lower_track(
         ok &= check_bands_cover(&grid, &bands, span, gspan, cx);
     }
 
+    cx.elements = cx.elements.saturating_add(track_elements);
     if elements_refused {
         // Its nodes are not built.
         return None;
     }
-    cx.elements = cx.elements.saturating_add(track_elements);
     if ok {
         let work = budget::Work { elements: track_elements, frequencies: grid.len(), points: 1, designs: 1 };
         let ef = work.element_frequencies();
@@ -1604,7 +1611,10 @@ fn lower_track(
             if cx.work > 0.0 {
                 d.message += &format!(" (with the tracks above: {})", budget::count(cx.work + ef));
             }
-            cx.push(d);
+            if !cx.refused {
+                cx.refused = true;
+                cx.push(d);
+            }
             ok = false;
         }
         cx.work += ef;
@@ -1972,7 +1982,10 @@ fn lower_sweeps(
         if others > 0.0 {
             d.message += &format!(" (with the tracks above: {})", budget::count(cx.work + ef));
         }
-        cx.push(d);
+        if !cx.refused {
+            cx.refused = true;
+            cx.push(d);
+        }
         return Some(None);
     }
     let mut touched: Vec<usize> = axes.iter().map(|a| a.component).collect();
@@ -1982,6 +1995,7 @@ fn lower_sweeps(
         budget::sweep_point_bytes(axes.len(), touched.len()) + budget::sweep_result_bytes(track.bands.len(), 0);
     let need = total as f64 * per_point;
     if cx.memory + need > cx.limits.memory {
+        cx.refused = true;
         cx.push(budget::too_much_memory(
             &format!("the sweep of track `{}` ({total} points)", track.name),
             cx.memory + need,

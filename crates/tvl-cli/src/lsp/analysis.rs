@@ -190,6 +190,44 @@ pub fn number_prefix(word: &str) -> usize {
     i
 }
 
+/// Largest document the server analyses, bytes: a check takes 25–80 bytes of
+/// memory per byte of text (docs/performance.md), and the server re-checks on
+/// every edit.
+pub const MAX_DOCUMENT: usize = 4 << 20;
+
+/// Check a document within the editor's limits ([`tvl_parser::Limits::EDITOR`]:
+/// a tenth of the command line's elements and memory), so that no file can
+/// make the server allocate without bound: an oversized document or model is
+/// a `tvl::too_large` diagnostic, never a dead server.
+pub fn check_document(
+    text: &str,
+    registry: &tvl_parser::Registry,
+    plugins: tvl_parser::Plugins<'_>,
+    dir: Option<&std::path::Path>,
+) -> tvl_parser::Checked {
+    if text.len() > MAX_DOCUMENT {
+        let d = tvl_parser::Diagnostic::new(
+            tvl_parser::Code::TooLarge,
+            Span::new(0, 0),
+            format!(
+                "the document has {}, more than the {} the editor analyses",
+                tvl_parser::budget::bytes(text.len() as f64),
+                tvl_parser::budget::bytes(MAX_DOCUMENT as f64)
+            ),
+        )
+        .with_label("not analysed")
+        .with_help("run `tvl check` on the saved file (it reads up to 12 MB), or split the file");
+        return tvl_parser::Checked {
+            model: None,
+            diagnostics: vec![d],
+            sources: Vec::new(),
+            tree: SyntaxTree::default(),
+            registry: registry.clone(),
+        };
+    }
+    tvl_parser::check_limited(text, registry, plugins, dir, &tvl_parser::Limits::EDITOR)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -231,42 +269,4 @@ mod tests {
         assert_eq!(t.name.as_ref().unwrap().text, "b");
         assert!(enclosing_track(&tree, text.find('}').unwrap() + 1).is_none());
     }
-}
-
-/// Largest document the server analyses, bytes: a check takes 25–80 bytes of
-/// memory per byte of text (docs/performance.md), and the server re-checks on
-/// every edit.
-pub const MAX_DOCUMENT: usize = 4 << 20;
-
-/// Check a document within the editor's limits ([`tvl_parser::Limits::EDITOR`]:
-/// a tenth of the command line's elements and memory), so that no file can
-/// make the server allocate without bound: an oversized document or model is
-/// a `tvl::too_large` diagnostic, never a dead server.
-pub fn check_document(
-    text: &str,
-    registry: &tvl_parser::Registry,
-    plugins: tvl_parser::Plugins<'_>,
-    dir: Option<&std::path::Path>,
-) -> tvl_parser::Checked {
-    if text.len() > MAX_DOCUMENT {
-        let d = tvl_parser::Diagnostic::new(
-            tvl_parser::Code::TooLarge,
-            Span::new(0, 0),
-            format!(
-                "the document has {}, more than the {} the editor analyses",
-                tvl_parser::budget::bytes(text.len() as f64),
-                tvl_parser::budget::bytes(MAX_DOCUMENT as f64)
-            ),
-        )
-        .with_label("not analysed")
-        .with_help("run `tvl check` on the saved file (it reads up to 12 MB), or split the file");
-        return tvl_parser::Checked {
-            model: None,
-            diagnostics: vec![d],
-            sources: Vec::new(),
-            tree: SyntaxTree::default(),
-            registry: registry.clone(),
-        };
-    }
-    tvl_parser::check_limited(text, registry, plugins, dir, &tvl_parser::Limits::EDITOR)
 }
