@@ -63,6 +63,9 @@ pub enum Code {
     /// A solve left the floating-point range: a response, or the dynamic
     /// stiffness of a damped component (so no resonance), beyond about 1.8e308.
     Overflow,
+    /// The work or memory a file asks for is above a documented limit
+    /// (crate::budget).
+    TooLarge,
     /// `damp` above 0.5.
     WarnHighDamping,
     /// A `layer` with `rho` below 1 kg/m³ (the paper's "nearly massless ballast").
@@ -83,7 +86,7 @@ pub enum Code {
 }
 
 impl Code {
-    pub const ALL: [Code; 21] = [
+    pub const ALL: [Code; 22] = [
         Code::Syntax,
         Code::Unit,
         Code::Dimension,
@@ -100,6 +103,7 @@ impl Code {
         Code::Plugin,
         Code::Singular,
         Code::Overflow,
+        Code::TooLarge,
         Code::WarnHighDamping,
         Code::WarnNearlyMassless,
         Code::WarnPluginNotLoaded,
@@ -127,6 +131,7 @@ impl Code {
             Code::Plugin => "tvl::plugin",
             Code::Singular => "tvl::singular",
             Code::Overflow => "tvl::overflow",
+            Code::TooLarge => "tvl::too_large",
             Code::WarnHighDamping => "tvl::warning::high_damping",
             Code::WarnNearlyMassless => "tvl::warning::nearly_massless",
             Code::WarnPluginNotLoaded => "tvl::warning::plugin_not_loaded",
