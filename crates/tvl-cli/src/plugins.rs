@@ -22,7 +22,7 @@ use tvl_parser::render::escape_controls;
 use tvl_parser::units::Dimension;
 use tvl_parser::{PluginHost, Registry};
 use tvl_plugin::abi;
-use tvl_plugin::host::{self, KindInfo, LoadedPlugin, ParamInfo};
+use tvl_plugin::host::{self, KindInfo, LoadedPlugin, ParamInfo, TypicalRange};
 
 /// Evaluate plugin kinds in a worker process (`--isolate-plugins`).
 static ISOLATE: AtomicBool = AtomicBool::new(false);
@@ -405,6 +405,16 @@ pub mod worker {
                 put_f64(w, q.default.unwrap_or(0.0))?;
                 put_f64(w, q.min)?;
                 put_f64(w, q.max)?;
+                match &q.typical {
+                    None => w.write_all(&[0])?,
+                    Some(t) => {
+                        w.write_all(&[1])?;
+                        put_f64(w, t.min)?;
+                        put_f64(w, t.max)?;
+                        put_str(w, &t.unit)?;
+                        put_str(w, &t.source)?;
+                    }
+                }
             }
         }
         Ok(())
@@ -432,6 +442,12 @@ pub mod worker {
                     (get_u8(r)? != 0, get_u8(r)? != 0, get_u8(r)? != 0, get_u8(r)? != 0);
                 let default = get_f64(r)?;
                 let (min, max) = (get_f64(r)?, get_f64(r)?);
+                let typical = if get_u8(r)? != 0 {
+                    let (min, max) = (get_f64(r)?, get_f64(r)?);
+                    Some(TypicalRange { min, max, unit: get_str(r)?, source: get_str(r)? })
+                } else {
+                    None
+                };
                 params.push(ParamInfo {
                     name: pname,
                     doc: pdoc,
@@ -442,6 +458,7 @@ pub mod worker {
                     min_exclusive,
                     max_exclusive,
                     integer,
+                    typical,
                 });
             }
             kinds.push(KindMeta { plugin: name.clone(), name: kname, doc, params, has_thickness });

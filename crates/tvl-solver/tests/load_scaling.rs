@@ -66,7 +66,8 @@ fn all_il(m: &Model) -> Vec<f64> {
     out
 }
 
-/// Scale every load of track `t` (and of its sweep variants) by `c` = gain · e^{i phase}.
+/// Scale every load of track `t` by `c` = gain · e^{i phase} (its sweep points
+/// are made from the track, so they carry the scaled loads too).
 fn scaled(m: &Model, t: usize, gain: f64, phase: f64) -> Model {
     let scale = |loads: &mut Vec<Load>| {
         for l in loads {
@@ -76,13 +77,6 @@ fn scaled(m: &Model, t: usize, gain: f64, phase: f64) -> Model {
     };
     let mut m = m.clone();
     scale(&mut m.tracks[t].loads);
-    for s in &mut m.sweeps {
-        if s.track == t {
-            for v in &mut s.variants {
-                scale(&mut v.loads);
-            }
-        }
-    }
     m
 }
 
