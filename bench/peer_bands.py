@@ -13,7 +13,7 @@ tvl's own spectrum (the part that is the band definition alone).
   bench/peer_bands.py [POINTS ...]   (default: the 1 Hz grid, 491 points; 4901; 49001)
 
 TVL_BIN is the tvl binary (default target/release/tvl, else target/debug/tvl);
-TVL_SHARED the folder holding peers/numpy_chain.py (default ../shared).
+TVL_PEER the folder that holds the peer's numpy_chain.py (as for bench/peer.sh).
 """
 import importlib.util
 import json
@@ -25,11 +25,13 @@ import tempfile
 import numpy as np
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-shared = os.environ.get("TVL_SHARED", os.path.join(root, "..", "shared"))
-spec = importlib.util.spec_from_file_location("numpy_chain", os.path.join(shared, "peers", "numpy_chain.py"))
+peer_dir = os.environ.get("TVL_PEER")
+if not peer_dir:
+    sys.exit("set TVL_PEER to the folder of the NumPy peer (numpy_chain.py), as for bench/peer.sh")
+spec = importlib.util.spec_from_file_location("numpy_chain", os.path.join(peer_dir, "numpy_chain.py"))
 peer = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(peer)
-model = json.load(open(os.path.join(shared, "peers", "table2_alt3.json")))
+model = json.load(open(os.path.join(peer_dir, "table2_alt3.json")))
 tvl = os.environ.get("TVL_BIN") or next(
     p for p in (os.path.join(root, "target", d, "tvl") for d in ("release", "debug")) if os.path.exists(p)
 )

@@ -158,7 +158,7 @@ fn the_work_limit_is_a_sharp_edge() {
         let too_large: Vec<_> = checked.diagnostics.iter().filter(|d| d.code == tvl_parser::Code::TooLarge).collect();
         assert_eq!(!too_large.is_empty(), refused, "steps={steps}: {:?}", checked.diagnostics);
         if refused {
-            let at = checked.diagnostics[0].span;
+            let at = too_large[0].span;
             assert!(text[at.start..at.end].starts_with("sweep pad.s"), "{}", &text[at.start..at.end]);
         } else {
             assert_eq!(checked.model.unwrap().sweeps[0].len(), steps);
