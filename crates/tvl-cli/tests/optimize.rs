@@ -329,6 +329,7 @@ fn check_rejects_every_file_optimize_would_reject() {
         ("choose fill.thickness 0.8m 1e-300m", "tvl::range"),
         ("choose fill as layer thickness=1e-300m rho=1900kg/m3 E=100MPa damp=15%", "tvl::range"),
         ("choose wagon.mass 0kg 100kg", "tvl::range"),
+        ("choose mat as spring k=30MN/m damp=15%\n  sweep mat.thickness 50mm..85mm steps=2", "tvl::structure"),
     ];
     for (i, (line, code)) in cases.iter().enumerate() {
         let path = tmp(&format!("refused{i}.tvl"));

@@ -867,6 +867,32 @@ fn lower_alternatives(
                 ok = false;
                 continue;
             }
+            // The track's sweeps stay in every design: each must fit this kind.
+            let unswept = stmts.iter().find_map(|c| match &c.kind {
+                StmtKind::Sweep { component: sc, param, .. }
+                    if sc.text == component.text && schema.param(&param.text).is_none() =>
+                {
+                    Some((param, c.span))
+                }
+                _ => None,
+            });
+            if let Some((param, sweep_span)) = unswept {
+                cx.push(
+                    Diagnostic::new(
+                        Code::Structure,
+                        at,
+                        format!(
+                            "`sweep {}.{}` cannot apply to this alternative: `{}` has no parameter `{}`",
+                            component.text, param.text, kind.text, param.text
+                        ),
+                    )
+                    .with_label("no such parameter")
+                    .with_related(sweep_span, "swept here")
+                    .with_help("sweep a parameter every alternative has, or drop the sweep while you search"),
+                );
+                ok = false;
+                continue;
+            }
             if cost.is_none() && ck.thickness() <= 0.0 {
                 // Priced by the component's own `cost`: a `per_m3` one needs a thickness.
                 let per_m3 = stmts.iter().find_map(|c| match &c.kind {
