@@ -94,8 +94,10 @@ fn measured(model: &tvl_parser::ir::Model) -> f64 {
     total
 }
 
+/// At least 50 points on 10–200 Hz: a step below 3.9 Hz, so that the 20 Hz
+/// band (17.8–22.4 Hz, the narrowest) always holds a grid point.
 fn track_strategy() -> impl Strategy<Value = (Vec<u32>, bool, usize, Vec<usize>)> {
-    (prop::collection::vec(1u32..400, 1..4), any::<bool>(), 30usize..400, prop::collection::vec(2usize..12, 0..3))
+    (prop::collection::vec(1u32..400, 1..4), any::<bool>(), 50usize..400, prop::collection::vec(2usize..12, 0..3))
 }
 
 proptest! {
