@@ -3,17 +3,17 @@
 //! paths whose stiffness and mass scatter with a coefficient of variation
 //! `cov`; the single spring–mass–spring system that matches the transfer
 //! stiffness K12(ω) of the assembly has a damping ratio well above the
-//! material damping of its springs. The assembly and the fit are those of the
-//! `random-msd` plugin (its rlib), so the command and the plugin agree by
-//! construction.
+//! material damping of its springs. The assembly and the fit come from the
+//! `tvl-random-assembly` crate, which the `random-msd` plugin uses too, so the
+//! command and the plugin agree by construction.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use clap::Args;
 use plotters::prelude::*;
-use random_msd::assembly::{self, Subsystem};
-use random_msd::fit::{apparent_damping, FitError};
+use tvl_random_assembly::assembly::{self, Subsystem};
+use tvl_random_assembly::fit::{apparent_damping, FitError};
 
 #[derive(Args, Debug)]
 pub struct DampingArgs {

@@ -12,14 +12,15 @@
 //! hysteretic damping k* = k(1 + 2iξ), and the paths summed into one 2×2
 //! dynamic stiffness ([`assembly::stiffness`]).
 //!
-//! The crate is both the plugin (a `cdylib`, with the `export` feature, on by
-//! default) and a library (an `rlib`): [`assembly`] builds and sums the
-//! subsystems, [`fit`] measures the apparent damping of a response
-//! ([`fit::apparent_damping`]). It depends only on the `tvl-plugin` SDK.
+//! The assembly, the fit and the generator live in the `tvl-random-assembly`
+//! crate, which `tvl damping` uses too; this crate re-exports them
+//! ([`assembly`] builds and sums the subsystems, [`fit`] measures the apparent
+//! damping of a response, [`fit::apparent_damping`]) and adds the plugin kind.
+//! It is a `cdylib` (the plugin) and an `rlib` (for its examples and tests).
+//! It depends only on the `tvl-plugin` SDK and that crate, never on the
+//! parser or the solver.
 
-pub mod assembly;
-pub mod fit;
-pub mod prng;
+pub use tvl_random_assembly::{assembly, fit, prng};
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -116,7 +117,6 @@ fn cached_factors(n: usize, cov: f64, seed: u64) -> Rc<Vec<(f64, f64)>> {
     })
 }
 
-#[cfg(feature = "export")]
 tvl_plugin::export_plugin! {
     name: "random-msd",
     version: env!("CARGO_PKG_VERSION"),

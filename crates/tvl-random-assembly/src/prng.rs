@@ -18,7 +18,7 @@ use std::f64::consts::TAU;
 /// passes BigCrush — ample for drawing a few thousand subsystem properties.
 ///
 /// ```
-/// use random_msd::prng::SplitMix64;
+/// use tvl_random_assembly::prng::SplitMix64;
 /// let mut g = SplitMix64::new(1234567);
 /// assert_eq!(g.next_u64(), 6457827717110365317); // the published reference values
 /// assert_eq!(g.next_u64(), 3203168211198807973);
