@@ -9,9 +9,10 @@ use std::f64::consts::PI;
 const FLOOR_COLUMNS: [&str; 2] = ["floor_force", "floor_velocity"];
 
 use crate::budget::{self, Limits};
-use crate::diagnostic::{closest, Code, Diagnostic, Span};
+use crate::diagnostic::{Code, Diagnostic, Span};
 use crate::ir::{self, Bands, ComponentKind, Coupling, Grid, MatMass, SourceId, Stiffness};
 use crate::registry::{KindSchema, NeedsSpread, Origin, ParamSchema, ParamType, Registry};
+use crate::suggest::closest;
 use crate::syntax::{self, Ident, Item, Opt, Quantity, RangeAst, Stmt, StmtKind, SyntaxTree, TrackBlock, Value};
 use crate::units::{self, Dimension};
 
@@ -757,7 +758,7 @@ fn unit_for_dimension(text: &str, want: Dimension, pname: &str, help: Option<&st
     let best = units.iter().find(|u| u.eq_ignore_ascii_case(text)).map(|u| (*u, 0)).or_else(|| {
         units
             .iter()
-            .map(|u| (*u, crate::diagnostic::edit_distance(&text.to_lowercase(), &u.to_lowercase())))
+            .map(|u| (*u, crate::suggest::edit_distance(&text.to_lowercase(), &u.to_lowercase())))
             .filter(|&(_, d)| d <= 2 && d < n)
             .min_by_key(|&(_, d)| d)
     });

@@ -206,53 +206,6 @@ impl Diagnostic {
     }
 }
 
-/// The closest candidate by edit distance, if it is close enough to be a
-/// plausible typo (case differences count as half an edit).
-pub fn closest<'a, I>(word: &str, candidates: I) -> Option<&'a str>
-where
-    I: IntoIterator<Item = &'a str>,
-{
-    let mut best: Option<(usize, &str)> = None;
-    for c in candidates {
-        if c == word {
-            continue;
-        }
-        let d =
-            if c.eq_ignore_ascii_case(word) { 0 } else { edit_distance(&word.to_lowercase(), &c.to_lowercase()) * 2 };
-        let limit = word.chars().count().max(c.chars().count()).div_ceil(2);
-        let limit = limit.clamp(1, 3) * 2;
-        if d <= limit && best.is_none_or(|(bd, _)| d < bd) {
-            best = Some((d, c));
-        }
-    }
-    best.map(|(_, c)| c)
-}
-
-/// Levenshtein distance counting a transposition of two neighbours as one edit.
-pub fn edit_distance(a: &str, b: &str) -> usize {
-    let a: Vec<char> = a.chars().collect();
-    let b: Vec<char> = b.chars().collect();
-    let (n, m) = (a.len(), b.len());
-    let mut d = vec![vec![0usize; m + 1]; n + 1];
-    for (i, row) in d.iter_mut().enumerate() {
-        row[0] = i;
-    }
-    for (j, cell) in d[0].iter_mut().enumerate() {
-        *cell = j;
-    }
-    for i in 1..=n {
-        for j in 1..=m {
-            let cost = usize::from(a[i - 1] != b[j - 1]);
-            let mut v = (d[i - 1][j] + 1).min(d[i][j - 1] + 1).min(d[i - 1][j - 1] + cost);
-            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
-                v = v.min(d[i - 2][j - 2] + 1);
-            }
-            d[i][j] = v;
-        }
-    }
-    d[n][m]
-}
-
 /// 1-based line and column (in Unicode characters) of a byte offset. Lines
 /// end at `\n`, `\r\n` or a lone `\r`, as the parser and miette count them.
 pub fn line_column(source: &str, offset: usize) -> (usize, usize) {
@@ -320,15 +273,6 @@ impl<'a> LineIndex<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn closest_finds_typos() {
-        let params = ["thickness", "rho", "E", "cp", "damp", "loss", "sublayers"];
-        assert_eq!(closest("thicknes", params), Some("thickness"));
-        assert_eq!(closest("dmap", params), Some("damp"));
-        assert_eq!(closest("e", params), Some("E"));
-        assert_eq!(closest("zzzzzz", params), None);
-    }
 
     #[test]
     fn line_index_agrees_with_line_column() {

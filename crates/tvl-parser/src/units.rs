@@ -15,6 +15,8 @@
 
 use std::fmt;
 
+use crate::suggest::edit_distance;
+
 /// Exponents of mass, length, time, plus angle and ratio (dimensionless, but
 /// kept apart for messages and checks).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -726,9 +728,9 @@ fn split_known(body: &str) -> Option<(&str, &str)> {
 }
 
 /// The known unit closest to an unknown `body`: a listed mis-spelling, else a
-/// unit equal but for case, else the nearest by edit distance (at most 1 for
-/// up to three characters, else at most 2; always less than the length of
-/// `body`).
+/// unit equal but for case, else the nearest by [`edit_distance`] (a swap of
+/// two neighbours is one edit): at most 1 for up to three characters, else at
+/// most 2, and always less than the length of `body`.
 pub fn suggest(body: &str) -> Option<&'static str> {
     if let Some(&(_, s)) = MISSPELLINGS.iter().find(|(w, _)| *w == body) {
         return Some(s);
@@ -741,22 +743,6 @@ pub fn suggest(body: &str) -> Option<&'static str> {
     let (best, d) = KNOWN_ATOMS.iter().map(|k| (*k, edit_distance(body, k))).min_by_key(|&(_, d)| d)?;
     let allowed = if n <= 3 { 1 } else { 2 };
     (d <= allowed && d < n).then_some(best)
-}
-
-/// Levenshtein distance over chars.
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = Vec::with_capacity(b.len() + 1);
-        cur.push(i + 1);
-        for (j, cb) in b.iter().enumerate() {
-            let sub = prev[j] + usize::from(ca != *cb);
-            cur.push(sub.min(prev[j + 1] + 1).min(cur[j] + 1));
-        }
-        prev = cur;
-    }
-    prev[b.len()]
 }
 
 #[cfg(test)]
@@ -1133,6 +1119,10 @@ mod tests {
         }
         assert_eq!(suggest("kPA"), Some("kPa"));
         assert_eq!(suggest("qqqq"), None);
+        // A swap of two neighbours is one edit, as it is for names (plain
+        // Levenshtein made it two, and `MaP` got no suggestion).
+        assert_eq!(suggest("MaP"), Some("MPa"));
+        assert_eq!(suggest("kzH"), Some("kHz"));
     }
 
     #[test]
@@ -1184,10 +1174,7 @@ mod tests {
     }
 
     #[test]
-    fn units_edit_distance() {
-        assert_eq!(edit_distance("kitten", "sitting"), 3);
-        assert_eq!(edit_distance("", "ab"), 2);
-        assert_eq!(edit_distance("µm", "um"), 1);
+    fn units_pow10() {
         assert_eq!(pow10(-3), 1e-3);
         assert_eq!(pow10(22), 1e22);
         assert_eq!(pow10(-30), 1e-30);
