@@ -880,49 +880,101 @@ track cone {
         out
     }
 
-    /// The AVX2 copy rounds a product and a sum once (fused multiply–add)
-    /// where the baseline rounds twice, so the two differ by rounding only;
-    /// each copy on its own is deterministic.
+    /// The scalar path frequency by frequency (`plan.solve_at`, or
+    /// `plan.floor_at` without `full`), grouped as [`run`] groups the blocks.
+    fn scalar(plan: &Plan, hz: &[f64], full: bool) -> Vec<[Vec<Complex64>; 3]> {
+        let mut work = plan.work();
+        hz.iter()
+            .map(|&f| {
+                let omega = std::f64::consts::TAU * f;
+                if full {
+                    let r = plan.solve_at(omega, &mut work).unwrap();
+                    [r.displacement.to_vec(), vec![r.floor.force], vec![r.floor.acceleration]]
+                } else {
+                    let r = plan.floor_at(omega, &mut work).unwrap();
+                    [vec![], vec![r.force], vec![r.acceleration]]
+                }
+            })
+            .collect()
+    }
+
+    /// Per group (displacements, force, acceleration) and frequency: the
+    /// largest difference of `got` from `reference` relative to the group's
+    /// largest value in `reference`.
+    fn relative_differences(got: &[[Vec<Complex64>; 3]], reference: &[[Vec<Complex64>; 3]]) -> Vec<f64> {
+        assert_eq!(got.len(), reference.len());
+        got.iter()
+            .flatten()
+            .zip(reference.iter().flatten())
+            .filter(|(a, _)| !a.is_empty())
+            .map(|(a, b)| {
+                assert_eq!(a.len(), b.len());
+                let scale = b.iter().map(|z| z.norm()).fold(0.0, f64::max);
+                let diff = a.iter().zip(b).map(|(x, y)| (x - y).norm()).fold(0.0, f64::max);
+                diff / scale
+            })
+            .collect()
+    }
+
+    /// Median and largest of `diffs`; every one must be finite.
+    fn median_and_max(mut diffs: Vec<f64>) -> (f64, f64) {
+        assert!(!diffs.is_empty());
+        assert!(diffs.iter().all(|d| d.is_finite()), "{diffs:?}");
+        diffs.sort_by(f64::total_cmp);
+        (diffs[diffs.len() / 2], diffs[diffs.len() - 1])
+    }
+
+    /// Every instruction set this CPU has agrees with the scalar path, and
+    /// the AVX2 copy with the baseline one: on every track of [`TRACKS`]
+    /// (dashpot, rigid and cone floors), on a uniform and a logarithmic grid,
+    /// with and without back substitution.
+    ///
+    /// The baseline copy rounds as the scalar path does, except that it forms
+    /// e^{−iωa} from a table and sums in another order; it is held to the
+    /// scalar path on every host (median below 1e-14, at most 1e-11; measured
+    /// 6.7e-16 and 5.0e-13), so a host without AVX2 still checks the block
+    /// path. The AVX2 copy rounds a product and a sum once (fused
+    /// multiply–add) where the baseline rounds twice, so the two differ by
+    /// rounding only: median below 1e-14 and at most 1e-10 relative to the
+    /// group's largest value (measured 3.8e-16 and 8.2e-12) (the largest differences are on the dashpot
+    /// floor at 1–3 Hz, where the chain nearly floats, K → singular as ω → 0,
+    /// and rounding is amplified). Each copy on its own is deterministic.
     #[test]
-    fn every_instruction_set_gives_the_same_results() {
-        #[cfg(target_arch = "x86_64")]
-        if Isa::detect() == Isa::Avx2 {
-            let checked = check(TRACKS, &Registry::builtin(), Plugins::Unsupported);
-            assert!(!checked.has_errors(), "{:#?}", checked.diagnostics);
-            let model = checked.model.unwrap();
-            let uniform: Vec<f64> = (0..1000).map(|i| 0.5 + 0.997 * i as f64).collect();
-            let log: Vec<f64> = (0..300).map(|i| 10f64.powf(i as f64 / 60.0)).collect();
-            // Per group (displacements, force, acceleration) and frequency: the
-            // largest difference relative to the group's largest value.
-            let mut diffs = Vec::new();
-            for track in &model.tracks {
-                let plan = Plan::new(track).unwrap();
-                for hz in [&uniform, &log] {
-                    for full in [false, true] {
-                        let reference = run(&plan, hz, Isa::Baseline, full);
+    fn every_instruction_set_agrees_with_the_scalar_path() {
+        let checked = check(TRACKS, &Registry::builtin(), Plugins::Unsupported);
+        assert!(!checked.has_errors(), "{:#?}", checked.diagnostics);
+        let model = checked.model.unwrap();
+        let uniform: Vec<f64> = (0..1000).map(|i| 0.5 + 0.997 * i as f64).collect();
+        let log: Vec<f64> = (0..300).map(|i| 10f64.powf(i as f64 / 60.0)).collect();
+        let (mut baseline_vs_scalar, mut avx2_vs_baseline) = (Vec::new(), Vec::new());
+        for track in &model.tracks {
+            let plan = Plan::new(track).unwrap();
+            for hz in [&uniform, &log] {
+                for full in [false, true] {
+                    let reference = scalar(&plan, hz, full);
+                    let baseline = run(&plan, hz, Isa::Baseline, full);
+                    assert!(baseline == run(&plan, hz, Isa::Baseline, full), "the baseline copy is not deterministic");
+                    baseline_vs_scalar.extend(relative_differences(&baseline, &reference));
+                    #[cfg(target_arch = "x86_64")]
+                    if Isa::detect() == Isa::Avx2 {
                         let got = run(&plan, hz, Isa::Avx2, full);
                         assert!(got == run(&plan, hz, Isa::Avx2, full), "the AVX2 copy is not deterministic");
-                        for (a, b) in
-                            got.iter().flatten().zip(reference.iter().flatten()).filter(|(a, _)| !a.is_empty())
-                        {
-                            let scale = b.iter().map(|z| z.norm()).fold(0.0, f64::max);
-                            let diff = a.iter().zip(b).map(|(x, y)| (x - y).norm()).fold(0.0, f64::max);
-                            diffs.push(diff / scale);
-                        }
+                        avx2_vs_baseline.extend(relative_differences(&got, &baseline));
                     }
                 }
             }
-            diffs.sort_by(f64::total_cmp);
-            let (median, worst) = (diffs[diffs.len() / 2], diffs[diffs.len() - 1]);
-            eprintln!("AVX2 against baseline: relative difference median {median:.1e}, max {worst:.1e}");
-            // The largest differences are on the dashpot floor at 1–3 Hz, where
-            // the chain nearly floats (K → singular as ω → 0) and rounding is
-            // amplified; elsewhere they are a few ulps.
-            assert!(worst > 0.0, "the copies cannot round identically everywhere");
-            assert!(median < 1e-14, "{median:e}");
-            assert!(worst < 1e-10, "{worst:e}");
+        }
+        let (median, worst) = median_and_max(baseline_vs_scalar);
+        eprintln!("baseline against scalar: relative difference median {median:.1e}, max {worst:.1e}");
+        assert!(median < 1e-14, "baseline against scalar: median {median:e}");
+        assert!(worst < 1e-11, "baseline against scalar: max {worst:e}");
+        if avx2_vs_baseline.is_empty() {
+            eprintln!("this CPU runs only the baseline copy; it was compared with the scalar path");
         } else {
-            eprintln!("this CPU runs only the baseline copy; nothing to compare");
+            let (median, worst) = median_and_max(avx2_vs_baseline);
+            eprintln!("AVX2 against baseline: relative difference median {median:.1e}, max {worst:.1e}");
+            assert!(median < 1e-14, "AVX2 against baseline: median {median:e}");
+            assert!(worst < 1e-10, "AVX2 against baseline: max {worst:e}");
         }
     }
 }
