@@ -101,8 +101,11 @@ fn measured(model: &tvl_parser::ir::Model) -> f64 {
     total
 }
 
+/// At least 45 points: the linear grid 10–200 Hz then steps at most 4.3 Hz,
+/// so the narrowest band, 20 Hz (17.8–22.4 Hz), always holds a point (with
+/// fewer, `check` rightly refuses the file for an empty band).
 fn track_strategy() -> impl Strategy<Value = (Vec<u32>, bool, usize, Vec<usize>)> {
-    (prop::collection::vec(1u32..400, 1..4), any::<bool>(), 30usize..400, prop::collection::vec(2usize..12, 0..3))
+    (prop::collection::vec(1u32..400, 1..4), any::<bool>(), 45usize..400, prop::collection::vec(2usize..12, 0..3))
 }
 
 proptest! {
