@@ -12,12 +12,15 @@ pub mod budget;
 pub mod check;
 pub mod diagnostic;
 pub mod format;
-pub mod ir;
 pub mod registry;
 pub mod render;
 pub mod suggest;
 pub mod syntax;
 pub mod units;
+
+/// The checked model lives in its own crate, so the solver needs no front end;
+/// `tvl_parser::ir::…` paths keep working.
+pub use tvl_ir as ir;
 
 pub use budget::Limits;
 pub use check::{check, check_in, check_limited, check_with, Checked, PluginHost, Plugins, MAX_GRID_POINTS};

@@ -15,7 +15,7 @@
 use std::ops::Range;
 
 use num_complex::Complex64;
-use tvl_parser::ir::Bands;
+use tvl_ir::Bands;
 
 /// Reference of force levels, N.
 pub const FORCE_REFERENCE: f64 = 1.0;

@@ -18,7 +18,7 @@ use std::fmt;
 use std::sync::Arc;
 
 use num_complex::Complex64;
-use tvl_parser::ir::ExternalStiffness;
+use tvl_ir::ExternalStiffness;
 
 /// A symmetric 2×2 complex dynamic stiffness, `[[K11, K12], [K21, K22]]`, N/m.
 pub type DynamicStiffness = [[Complex64; 2]; 2];

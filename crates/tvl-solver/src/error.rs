@@ -4,7 +4,7 @@
 
 use std::fmt;
 
-use tvl_parser::ir::SourceId;
+use tvl_ir::SourceId;
 
 /// Why a track or a model could not be solved.
 #[derive(Debug, Clone, PartialEq)]

@@ -4,7 +4,7 @@
 //! energy sum in dB(A), assessed against the file's `limit`.
 
 use num_complex::Complex64;
-use tvl_parser::ir::{Bands, Excitation, ExcitationKind, Limit, Model, Transfer, TransferMethod};
+use tvl_ir::{Bands, Excitation, ExcitationKind, Limit, Model, Transfer, TransferMethod};
 
 use crate::bands::{level_db, FORCE_REFERENCE, VELOCITY_REFERENCE};
 use crate::solution::{ModelSolution, TrackBands, TrackSolution};

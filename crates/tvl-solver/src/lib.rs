@@ -1,10 +1,10 @@
 //! The frequency-domain solver of the 1-D wagon–track–tunnel chain (the
-//! paper's §2, docs/model.md): it turns a checked [`tvl_parser::ir::Model`] into numbers —
+//! paper's §2, docs/model.md): it turns a checked [`tvl_ir::Model`] into numbers —
 //! element dynamic stiffnesses, load spreading, assembly of the tridiagonal
 //! dynamic stiffness, its solve by LU with partial pivoting at every frequency,
 //! floor force, velocity and acceleration, third-octave bands and insertion
 //! losses. It knows nothing of text: errors point back at statements only through
-//! the IR's opaque [`SourceId`](tvl_parser::ir::SourceId)s.
+//! the IR's opaque [`SourceId`](tvl_ir::SourceId)s.
 //!
 //! [`solve_model`] does everything. To stream, build a [`Plan`] once per track
 //! and either call [`Plan::solve_at`] (or [`Plan::floor_at`]) per frequency with

@@ -4,7 +4,7 @@
 //! (the paper's eqs. 5–7) without allocating.
 
 use num_complex::Complex64;
-use tvl_parser::ir::{ComponentKind, Coupling, MatMass, SourceId, SpreadShape, Stiffness, Track};
+use tvl_ir::{ComponentKind, Coupling, MatMass, SourceId, SpreadShape, Stiffness, Track};
 
 use crate::cone::ConeFloor;
 use crate::element::{damped, mat_stiffness, DynamicStiffness, Element, ExternalElement, Frustum, Rod};

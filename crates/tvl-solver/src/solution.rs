@@ -5,7 +5,7 @@ use std::f64::consts::TAU;
 use std::num::NonZeroUsize;
 
 use num_complex::Complex64;
-use tvl_parser::ir::{Comparison, Model, SourceId, Track};
+use tvl_ir::{Comparison, Model, SourceId, Track};
 
 use crate::bands::{level_db, BandLayout, FORCE_REFERENCE, VELOCITY_REFERENCE};
 use crate::error::SolveError;
@@ -175,7 +175,7 @@ fn solve_track_keeping(track: &Track, options: SolveOptions, displacements: bool
     let layout = BandLayout::new(&track.bands, &frequency_hz).map_err(|band| SolveError::EmptyBand {
         track: track.name.clone(),
         band,
-        nominal_hz: tvl_parser::ir::Bands::nominal(band),
+        nominal_hz: tvl_ir::Bands::nominal(band),
         source: track.source,
     })?;
     let nf = frequency_hz.len();

@@ -1,7 +1,7 @@
 //! Load spreading (the paper's §2.1): the depth of every node below the `spread`
 //! statement, the area there, and the footprint on the rock.
 
-use tvl_parser::ir::{ComponentKind, Spread, Track};
+use tvl_ir::{ComponentKind, Spread, Track};
 
 use crate::error::SolveError;
 

@@ -8,7 +8,7 @@
 use std::collections::BTreeSet;
 use std::f64::consts::TAU;
 
-use tvl_parser::ir::{Bands, Model, Track};
+use tvl_ir::{Bands, Model, Track};
 
 use crate::bands::{level_db, BandCells, BandLayout, FORCE_REFERENCE, VELOCITY_REFERENCE};
 use crate::error::SolveError;

@@ -7,7 +7,7 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
-use tvl_parser::ir::{Comparison, Model, Sweep};
+use tvl_ir::{Comparison, Model, Sweep};
 
 use crate::error::SolveError;
 use crate::solution::{insertion_loss_db, solve_track_floor, SolveOptions, TrackSolution};

@@ -17,7 +17,7 @@ use std::marker::PhantomData;
 use std::ops::{Add, Mul, Neg, Sub};
 
 use num_complex::Complex64;
-use tvl_parser::ir::Coupling;
+use tvl_ir::Coupling;
 
 use crate::element::{mat_kernel, phasor, x_cot_csc_phasor, x_cot_csc_series_kernel, Arith, Element, ROD_SERIES_BELOW};
 use crate::error::SolveError;
