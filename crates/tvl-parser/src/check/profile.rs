@@ -9,9 +9,10 @@
 
 use std::borrow::Cow;
 
-use super::{closest, quantity_of, validate, Code, Cx, Diagnostic, Ident, Opt, Quantity, Span, Stmt, StmtKind, Value};
+use super::{closest, quantity_of, validate, Code, Cx, Diagnostic, Ident, Span, Stmt, StmtKind};
 use crate::ir::{self, ComponentKind};
 use crate::registry::{Bound, KindSchema, NeedsSpread, Origin, ParamSchema, ParamType};
+use crate::syntax::{Opt, Quantity, Value};
 use crate::units::Dimension;
 
 /// Gravity for the self-weight, m/s².

@@ -1,0 +1,594 @@
+//! `cost` and `choose`: what a design costs, and the values and alternatives
+//! a design search may pick among (docs/language.md, "cost", "choose").
+
+use super::kind::build_kind;
+use super::track::{layer_thick_enough, unknown_component};
+use super::{check_range, closest, eval_value, list, validate, Cx};
+use crate::diagnostic::{Code, Diagnostic, Span};
+use crate::ir;
+use crate::registry::{cost_schema, ParamType, Registry};
+use crate::syntax::{Ident, Item, Stmt, StmtKind, TrackBlock, Value};
+
+/// Lower every `cost` statement of the track blocks (names checked when every
+/// track lowered).
+pub(super) fn lower_costs(blocks: &[&TrackBlock], tracks: Option<&[ir::Track]>, cx: &mut Cx) -> Vec<ir::Cost> {
+    let schema = cost_schema();
+    let mut out = Vec::new();
+    for (ti, block) in blocks.iter().enumerate() {
+        let mut seen: Vec<(String, Span)> = Vec::new();
+        for item in &block.body {
+            let Item::Stmt(s) = item else { continue };
+            let StmtKind::Cost { target, options } = &s.kind else { continue };
+            let owner = format!("`cost {}`", target.text);
+            let v = validate(&schema, options, &owner, s.span, &[], None, cx);
+            if let Some((_, first)) = seen.iter().find(|(n, _)| *n == target.text) {
+                cx.push(
+                    Diagnostic::new(Code::DuplicateName, target.span, format!("`{}` has a cost already", target.text))
+                        .with_label("second cost")
+                        .with_related(*first, "first here")
+                        .with_help("give one `cost` per component"),
+                );
+                continue;
+            }
+            seen.push((target.text.clone(), target.span));
+            let Some(tracks) = tracks else { continue };
+            let track = &tracks[ti];
+            let Some(ci) = track.components.iter().position(|c| c.name == target.text) else {
+                cx.push(unknown_component(
+                    &track.name,
+                    target,
+                    track.components.iter().map(|c| c.name.as_str()),
+                    || "name a component of this track".to_string(),
+                ));
+                continue;
+            };
+            if !v.complete {
+                continue;
+            }
+            let per_metre = match v.get(&schema, "per_m") {
+                Some(c) => c,
+                None => {
+                    let thickness = track.components[ci].kind.thickness();
+                    if thickness <= 0.0 {
+                        cx.push(
+                            Diagnostic::new(
+                                Code::Structure,
+                                s.span,
+                                format!("{owner}: `per_m3` needs a component with a thickness"),
+                            )
+                            .with_label("no thickness")
+                            .with_help(format!("`{}` has no volume: give its cost `per_m=…`", target.text)),
+                        );
+                        continue;
+                    }
+                    v.get(&schema, "per_m3").unwrap_or(0.0) * thickness * v.get(&schema, "width").unwrap_or(0.0)
+                }
+            };
+            let source = cx.source(s.span);
+            out.push(ir::Cost { track: ti, component: ci, per_metre, source });
+        }
+    }
+    out
+}
+
+/// Lower every `choose COMPONENT.PARAM V1 V2 …` of the track blocks.
+pub(super) fn lower_choices(
+    blocks: &[&TrackBlock],
+    registry: &Registry,
+    tracks: Option<&[ir::Track]>,
+    cx: &mut Cx,
+) -> Vec<ir::Choice> {
+    let mut out = Vec::new();
+    for (ti, block) in blocks.iter().enumerate() {
+        let mut seen: Vec<(String, Span)> = Vec::new();
+        let comps: Vec<(&Ident, &Ident, &[crate::syntax::Opt], Span)> = block
+            .body
+            .iter()
+            .filter_map(|i| match i {
+                Item::Stmt(Stmt { kind: StmtKind::Component { kind, name, params }, span }) => {
+                    Some((kind, name, &params[..], *span))
+                }
+                _ => None,
+            })
+            .collect();
+        for item in &block.body {
+            let Item::Stmt(s) = item else { continue };
+            let StmtKind::Choose { component, param, values } = &s.kind else { continue };
+            let key = format!("{}.{}", component.text, param.text);
+            let Some(&(kind, _, params, comp_span)) = comps.iter().find(|c| c.1.text == component.text) else {
+                if block.broken_names.contains(&component.text) {
+                    continue;
+                }
+                let help = closest(&component.text, comps.iter().map(|c| c.1.text.as_str()))
+                    .map(|c| format!("did you mean `{c}`?"))
+                    .unwrap_or_else(|| "name a component of this track".to_string());
+                cx.push(
+                    Diagnostic::new(
+                        Code::UnknownName,
+                        component.span,
+                        format!("no component `{}` in this track", component.text),
+                    )
+                    .with_label("unknown component")
+                    .with_help(help),
+                );
+                continue;
+            };
+            let Some(schema) = registry.get(&kind.text) else { continue };
+            let Some(p) = schema.param(&param.text) else {
+                let help = closest(&param.text, schema.params.iter().map(|p| p.name.as_str()))
+                    .map(|c| format!("did you mean `{c}`?"))
+                    .unwrap_or_else(|| {
+                        format!(
+                            "`{}` takes {}",
+                            kind.text,
+                            list(schema.params.iter().map(|p| p.name.as_str()).collect())
+                        )
+                    });
+                cx.push(
+                    Diagnostic::new(
+                        Code::UnknownParam,
+                        param.span,
+                        format!("`{}` has no parameter `{}`", kind.text, param.text),
+                    )
+                    .with_label("unknown parameter")
+                    .with_help(help),
+                );
+                continue;
+            };
+            if !matches!(p.ty, ParamType::Quantity(_)) {
+                cx.push(
+                    Diagnostic::new(Code::Structure, param.span, format!("`{}` cannot be chosen", param.text))
+                        .with_label("not a quantity")
+                        .with_help("only quantity parameters can be chosen: write each structure as its own track"),
+                );
+                continue;
+            }
+            if let Some((_, first)) = seen.iter().find(|(k, _)| *k == key) {
+                cx.push(
+                    Diagnostic::new(Code::DuplicateParam, s.span, format!("`{key}` is chosen twice"))
+                        .with_label("again here")
+                        .with_related(*first, "first here")
+                        .with_help("list every alternative in one `choose`"),
+                );
+                continue;
+            }
+            seen.push((key.clone(), s.span));
+            // A parameter whose alternative is written cannot be chosen.
+            let written = params.iter().find(|o| o.key.text == param.text);
+            if written.is_none() {
+                if let Some(alt) = schema.alternative_of(&param.text) {
+                    let other = params.iter().find(|o| {
+                        o.key.text != param.text
+                            && alt.sets.iter().flatten().any(|n| *n == o.key.text)
+                            && !alt.sets.iter().any(|set| set.contains(&param.text) && set.contains(&o.key.text))
+                    });
+                    if let Some(o) = other {
+                        cx.push(
+                            Diagnostic::new(
+                                Code::ConflictingParams,
+                                param.span,
+                                format!(
+                                    "`{} {}` gives `{}`, so `{}` cannot be chosen",
+                                    kind.text, component.text, o.key.text, param.text
+                                ),
+                            )
+                            .with_label("conflicts")
+                            .with_related(o.span, "given here")
+                            .with_help(format!(
+                                "choose `{}` instead, or write `{}` in the component",
+                                o.key.text, param.text
+                            )),
+                        );
+                        continue;
+                    }
+                }
+            }
+            if values.len() < 2 {
+                cx.push(
+                    Diagnostic::new(Code::MissingParam, s.span, format!("`choose {key}` needs at least two values"))
+                        .with_label("one alternative")
+                        .with_help(format!(
+                            "list the alternatives, e.g. `choose {key} {} …`",
+                            values.first().map_or("…".into(), value_text)
+                        )),
+                );
+                continue;
+            }
+            let mut ok = true;
+            let mut si = Vec::new();
+            for v in values {
+                match eval_value(v, p, cx) {
+                    Some(x) if check_range(p, x, v, cx) => si.push(x),
+                    _ => ok = false,
+                }
+            }
+            if !ok {
+                continue;
+            }
+            // What a design with one of these values would fail on, said here,
+            // so that `tvl check` passes only files `tvl optimize` can search.
+            for (v, &x) in values.iter().zip(&si) {
+                let fails = match (kind.text.as_str(), param.text.as_str()) {
+                    ("layer", "thickness") => !layer_thick_enough(x, v.span(), cx),
+                    ("mass_spring", "mass") if x <= 0.0 && given(params, "f0") && !given(params, "k") => {
+                        cx.push(
+                            Diagnostic::new(Code::Range, v.span(), "`f0` with a zero mass gives no stiffness")
+                                .with_label("k = m(2πf0)² = 0 in this design")
+                                .with_help(format!(
+                                    "`{} {}` gives `f0`: choose masses above zero",
+                                    kind.text, component.text
+                                )),
+                        );
+                        true
+                    }
+                    _ => false,
+                };
+                ok &= !fails;
+            }
+            for (j, (v, x)) in values.iter().zip(&si).enumerate() {
+                if let Some(i) = si[..j].iter().position(|y| y == x) {
+                    cx.push(
+                        Diagnostic::new(
+                            Code::WarnDuplicateChoice,
+                            v.span(),
+                            format!("`choose {key}` lists {} twice", value_text(&values[i])),
+                        )
+                        .with_label("the same value again")
+                        .with_related(values[i].span(), "first here")
+                        .with_help("each value is one more design to solve: list it once"),
+                    );
+                }
+            }
+            if !ok || tracks.is_none() {
+                continue;
+            }
+            let (target, replace) = match written {
+                Some(o) => (cx.source(o.span), true),
+                None => (cx.source(Span::new(comp_span.end, comp_span.end)), false),
+            };
+            let source = cx.source(s.span);
+            out.push(ir::Choice {
+                track: ti,
+                parameter: key,
+                values_text: values.iter().map(value_text).collect(),
+                values: si,
+                target,
+                replace,
+                source,
+                alternatives: None,
+            });
+        }
+    }
+    out.extend(lower_alternatives(blocks, registry, tracks, cx));
+    out
+}
+
+/// The text of `key=value` options, as a statement would write them.
+fn opts_text(opts: &[crate::syntax::Opt]) -> String {
+    opts.iter()
+        .map(|o| match &o.value {
+            None => o.key.text.clone(),
+            Some(Value::Str(v)) => format!("{}=\"{}\"", o.key.text, v.text),
+            Some(v) => format!("{}={}", o.key.text, value_text(v)),
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// A component's alternatives: its name, each alternative's statement text and
+/// own `cost` statement, and the statements (the component's, then each
+/// `choose … as`).
+type AltGroup = (String, Vec<(String, Option<String>)>, Vec<Span>);
+
+/// Lower every `choose COMPONENT as KIND key=value … [cost …]` of the track
+/// blocks: per component, one choice among the component as written and its
+/// alternatives (in file order).
+fn lower_alternatives(
+    blocks: &[&TrackBlock],
+    registry: &Registry,
+    tracks: Option<&[ir::Track]>,
+    cx: &mut Cx,
+) -> Vec<ir::Choice> {
+    let cost_schema = cost_schema();
+    let mut out = Vec::new();
+    for (ti, block) in blocks.iter().enumerate() {
+        let stmts: Vec<&Stmt> = block
+            .body
+            .iter()
+            .filter_map(|i| match i {
+                Item::Stmt(s) => Some(s),
+                _ => None,
+            })
+            .collect();
+        // Component name → (the alternatives' texts and costs, their statements).
+        let mut groups: Vec<AltGroup> = Vec::new();
+        let mut ok = true;
+        for s in &stmts {
+            let StmtKind::ChooseAs { component, kind, params, cost } = &s.kind else { continue };
+            let Some(comp) = stmts.iter().find_map(|c| match &c.kind {
+                StmtKind::Component { kind, name, params } if name.text == component.text => {
+                    Some((kind, params, c.span))
+                }
+                _ => None,
+            }) else {
+                if block.broken_names.contains(&component.text) {
+                    ok = false;
+                    continue;
+                }
+                let names = stmts.iter().filter_map(|c| match &c.kind {
+                    StmtKind::Component { name, .. } => Some(name.text.as_str()),
+                    _ => None,
+                });
+                let help = closest(&component.text, names)
+                    .map(|c| format!("did you mean `{c}`?"))
+                    .unwrap_or_else(|| "name a component of this track: its statement is the first alternative".into());
+                cx.push(
+                    Diagnostic::new(
+                        Code::UnknownName,
+                        component.span,
+                        format!("no component `{}` in this track", component.text),
+                    )
+                    .with_label("unknown component")
+                    .with_help(help),
+                );
+                ok = false;
+                continue;
+            };
+            if let Some(p) = stmts.iter().find_map(|c| match &c.kind {
+                StmtKind::Choose { component: pc, param, .. } if pc.text == component.text => Some((param, c.span)),
+                _ => None,
+            }) {
+                cx.push(
+                    Diagnostic::new(
+                        Code::ConflictingParams,
+                        s.span,
+                        format!(
+                            "`{}` has `choose {}.{}`: choose its parameters or whole alternatives, not both",
+                            component.text, component.text, p.0.text
+                        ),
+                    )
+                    .with_label("whole alternative")
+                    .with_related(p.1, "a parameter choice here")
+                    .with_help("write each value of the parameter as its own alternative, `choose NAME as KIND …`"),
+                );
+                ok = false;
+                continue;
+            }
+            let Some(schema) = registry.get(&kind.text) else {
+                if cx.skip_plugins.is_some() {
+                    ok = false;
+                    continue;
+                }
+                let help = match closest(&kind.text, registry.kind_names()) {
+                    Some(c) => format!("did you mean `{c}`?"),
+                    None => format!("the kinds are {}", list(registry.kind_names().collect())),
+                };
+                cx.push(
+                    Diagnostic::new(Code::UnknownKind, kind.span, format!("unknown component kind `{}`", kind.text))
+                        .with_label("unknown kind")
+                        .with_help(help),
+                );
+                ok = false;
+                continue;
+            };
+            let owner = format!("`choose {} as {}`", component.text, kind.text);
+            let at = kind.span.join(component.span);
+            let v = validate(schema, params, &owner, at, &[], None, cx);
+            if !v.complete {
+                ok = false;
+                continue;
+            }
+            let Some(ck) = build_kind(schema, &v, cx, at) else {
+                ok = false;
+                continue;
+            };
+            // What the designs with this alternative would fail on.
+            let is_rock = kind.text == "rock";
+            if is_rock != (comp.0.text == "rock") {
+                let (message, help) = if is_rock {
+                    (
+                        format!("`{}` is no rock: it cannot be chosen as one", component.text),
+                        "a track has one `rock`, its last component: choose alternatives of that rock (`choose FLOOR \
+                         as rock …`)"
+                            .to_string(),
+                    )
+                } else {
+                    (
+                        format!("`{}` is the track's rock: its alternatives are rocks", component.text),
+                        format!(
+                            "a track ends in one `rock`: write `choose {} as rock …`, or add the {} as a component \
+                             above the rock",
+                            component.text, kind.text
+                        ),
+                    )
+                };
+                cx.push(
+                    Diagnostic::new(Code::Structure, at, message)
+                        .with_label(format!("as {}", kind.text))
+                        .with_related(comp.2, "written here")
+                        .with_help(help),
+                );
+                ok = false;
+                continue;
+            }
+            let needs_spread = match &schema.needs_spread {
+                crate::registry::NeedsSpread::Never => false,
+                crate::registry::NeedsSpread::Always => true,
+                crate::registry::NeedsSpread::When(ps) => ps.iter().any(|p| v.given(schema, p)),
+            };
+            let spread_above =
+                stmts.iter().any(|c| matches!(c.kind, StmtKind::Spread { .. }) && c.span.start < comp.2.start);
+            if needs_spread && !spread_above {
+                cx.push(
+                    Diagnostic::new(
+                        Code::Structure,
+                        at,
+                        format!("{owner} needs the load spreading, but `{}` stands above the `spread`", component.text),
+                    )
+                    .with_label("area unknown here")
+                    .with_related(comp.2, "the component stands here")
+                    .with_help(
+                        "choose an alternative that does not depend on area, or move the `spread` above the component",
+                    ),
+                );
+                ok = false;
+                continue;
+            }
+            // The track's sweeps stay in every design: each must fit this kind.
+            let unswept = stmts.iter().find_map(|c| match &c.kind {
+                StmtKind::Sweep { component: sc, param, .. }
+                    if sc.text == component.text && schema.param(&param.text).is_none() =>
+                {
+                    Some((param, c.span))
+                }
+                _ => None,
+            });
+            if let Some((param, sweep_span)) = unswept {
+                cx.push(
+                    Diagnostic::new(
+                        Code::Structure,
+                        at,
+                        format!(
+                            "`sweep {}.{}` cannot apply to this alternative: `{}` has no parameter `{}`",
+                            component.text, param.text, kind.text, param.text
+                        ),
+                    )
+                    .with_label("no such parameter")
+                    .with_related(sweep_span, "swept here")
+                    .with_help("sweep a parameter every alternative has, or drop the sweep while you search"),
+                );
+                ok = false;
+                continue;
+            }
+            if cost.is_none() && ck.thickness() <= 0.0 {
+                // Priced by the component's own `cost`: a `per_m3` one needs a thickness.
+                let per_m3 = stmts.iter().find_map(|c| match &c.kind {
+                    StmtKind::Cost { target, options } if target.text == component.text => {
+                        options.iter().any(|o| o.key.text == "per_m3").then_some(c.span)
+                    }
+                    _ => None,
+                });
+                if let Some(cost_span) = per_m3 {
+                    cx.push(
+                        Diagnostic::new(
+                            Code::Structure,
+                            at,
+                            format!("{owner} has no thickness, but `cost {}` is `per_m3`", component.text),
+                        )
+                        .with_label("no thickness")
+                        .with_related(cost_span, "priced per m3 here")
+                        .with_help("give this alternative its own price: `… cost per_m=…` at the end of the line"),
+                    );
+                    ok = false;
+                    continue;
+                }
+            }
+            let cost_text = match cost {
+                None => None,
+                Some(opts) => {
+                    let cv = validate(&cost_schema, opts, &format!("the cost of {owner}"), s.span, &[], None, cx);
+                    if !cv.complete {
+                        ok = false;
+                        continue;
+                    }
+                    if cv.get(&cost_schema, "per_m").is_none() && ck.thickness() <= 0.0 {
+                        cx.push(
+                            Diagnostic::new(
+                                Code::Structure,
+                                s.span,
+                                format!("{owner}: `per_m3` needs a component with a thickness"),
+                            )
+                            .with_label("no thickness")
+                            .with_help("this alternative has no volume: give its cost `per_m=…`"),
+                        );
+                        ok = false;
+                        continue;
+                    }
+                    Some(format!("cost {} {}", component.text, opts_text(opts)))
+                }
+            };
+            let text = format!("{} {} {}", kind.text, component.text, opts_text(params)).trim_end().to_string();
+            match groups.iter_mut().find(|g| g.0 == component.text) {
+                Some(g) => {
+                    if let Some(i) = g.1.iter().position(|a| a.0 == text && a.1 == cost_text) {
+                        cx.push(
+                            Diagnostic::new(
+                                Code::WarnDuplicateChoice,
+                                s.span,
+                                format!("this alternative of `{}` is listed already", component.text),
+                            )
+                            .with_label("the same alternative again")
+                            .with_related(g.2[i], "first here")
+                            .with_help("each alternative is one more design to solve: list it once"),
+                        );
+                    }
+                    g.1.push((text, cost_text));
+                    g.2.push(s.span);
+                }
+                None => {
+                    let written =
+                        format!("{} {} {}", comp.0.text, component.text, opts_text(comp.1)).trim_end().to_string();
+                    if written == text && cost_text.is_none() {
+                        cx.push(
+                            Diagnostic::new(
+                                Code::WarnDuplicateChoice,
+                                s.span,
+                                format!("this alternative of `{}` is the component as written", component.text),
+                            )
+                            .with_label("the same alternative again")
+                            .with_related(comp.2, "written here")
+                            .with_help("the written component is the first alternative already: list it once"),
+                        );
+                    }
+                    groups.push((
+                        component.text.clone(),
+                        vec![(written, None), (text, cost_text)],
+                        vec![comp.2, s.span],
+                    ));
+                }
+            }
+        }
+        if !ok || tracks.is_none() {
+            continue;
+        }
+        for (name, alts, spans) in groups {
+            let (cost_span, cost_replace) =
+                match stmts.iter().find(|c| matches!(&c.kind, StmtKind::Cost { target, .. } if target.text == name)) {
+                    Some(c) => (c.span, true),
+                    None => (Span::new(spans[0].end, spans[0].end), false),
+                };
+            let target = cx.source(spans[0]);
+            let source = cx.source(spans[1]);
+            let also = spans[2..].iter().map(|&sp| cx.source(sp)).collect();
+            let cost_target = cx.source(cost_span);
+            out.push(ir::Choice {
+                track: ti,
+                parameter: name,
+                values: (0..alts.len()).map(|i| i as f64).collect(),
+                values_text: alts.iter().map(|a| a.0.clone()).collect(),
+                target,
+                replace: true,
+                source,
+                alternatives: Some(ir::Alternatives {
+                    also,
+                    costs: alts.into_iter().map(|a| a.1).collect(),
+                    cost_target,
+                    cost_replace,
+                }),
+            });
+        }
+    }
+    out
+}
+
+/// Whether a component statement's options give `key`.
+fn given(params: &[crate::syntax::Opt], key: &str) -> bool {
+    params.iter().any(|o| o.key.text == key)
+}
+
+fn value_text(v: &Value) -> String {
+    match v {
+        Value::Quantity(q) => format!("{}{}", q.number, q.unit.as_ref().map_or("", |u| u.text.as_str())),
+        Value::Name(i) | Value::Str(i) => i.text.clone(),
+    }
+}

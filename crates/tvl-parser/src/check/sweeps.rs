@@ -1,0 +1,316 @@
+//! `sweep COMPONENT.PARAM FROM..TO steps=N [log]`: the axes of a track's
+//! sweep, checked against the component's schema and the file's limits.
+
+use super::kind::build_kind;
+use super::track::unknown_component;
+use super::{budget, check_range, eval_quantity, list, Cx, Values};
+use crate::diagnostic::{Code, Diagnostic, Span};
+use crate::ir;
+use crate::registry::{KindSchema, ParamType};
+use crate::suggest::closest;
+use crate::syntax::{Stmt, StmtKind, Value};
+
+/// The largest sweep grid accepted, in points (the product of every `steps`).
+pub const MAX_SWEEP_POINTS: usize = 100_000;
+
+/// One checked `sweep` statement.
+struct SweepAxis {
+    component: usize,
+    param: usize,
+    values: Vec<f64>,
+    name: String,
+}
+
+/// Check the `sweep` statements of a track and build every variant. `None`:
+/// no sweep; `Some(None)`: a sweep with errors (reported).
+pub(super) fn lower_sweeps(
+    track: &ir::Track,
+    stmts: &[&Stmt],
+    comp_values: &[(Values, &KindSchema, Span)],
+    failed: &[&str],
+    cx: &mut Cx,
+) -> Option<Option<ir::Sweep>> {
+    let first = stmts.first()?;
+    let mut axes: Vec<SweepAxis> = Vec::new();
+    let mut ok = true;
+    let mut span = first.span;
+    for s in stmts {
+        span = span.join(s.span);
+        let StmtKind::Sweep { component, param, range, options } = &s.kind else { continue };
+        let Some(ci) = track.components.iter().position(|c| c.name == component.text) else {
+            if !failed.contains(&component.text.as_str()) {
+                cx.push(unknown_component(
+                    &track.name,
+                    component,
+                    track.components.iter().map(|c| c.name.as_str()),
+                    || "sweep a component of this track: `sweep COMPONENT.PARAM FROM..TO steps=N`".into(),
+                ));
+            }
+            ok = false;
+            continue;
+        };
+        let (values, schema, _) = &comp_values[ci];
+        let owner = format!("`{} {}`", schema.name, component.text);
+        let Some(pi) = schema.param_index(&param.text) else {
+            let help = closest(&param.text, schema.params.iter().map(|p| p.name.as_str()))
+                .map(|c| format!("did you mean `{c}`?"))
+                .unwrap_or_else(|| {
+                    format!("{owner} takes {}", list(schema.params.iter().map(|p| p.name.as_str()).collect()))
+                });
+            cx.push(
+                Diagnostic::new(Code::UnknownParam, param.span, format!("{owner} has no parameter `{}`", param.text))
+                    .with_label("unknown parameter")
+                    .with_help(help),
+            );
+            ok = false;
+            continue;
+        };
+        let p = &schema.params[pi];
+        if !matches!(p.ty, ParamType::Quantity(_)) {
+            cx.push(
+                Diagnostic::new(Code::Structure, param.span, format!("`{}` cannot be swept", p.name))
+                    .with_label("not a quantity")
+                    .with_help("a sweep varies a quantity; counts and choices (such as `sublayers`, `coupling`) change the model's structure: write one track per variant"),
+            );
+            ok = false;
+            continue;
+        }
+        if axes.iter().any(|a| a.component == ci && a.param == pi) {
+            cx.push(
+                Diagnostic::new(
+                    Code::DuplicateParam,
+                    s.span,
+                    format!("`{}.{}` is swept twice", component.text, p.name),
+                )
+                .with_label("second sweep")
+                .with_help("give one `sweep` per parameter; several parameters form the full grid"),
+            );
+            ok = false;
+            continue;
+        }
+        // A swept parameter takes the place of its alternatives.
+        if let Some(alt) = schema.alternative_of(&p.name) {
+            let other = alt.sets.iter().flatten().filter(|n| **n != p.name).find(|n| {
+                values.given(schema, n) && !alt.sets.iter().any(|set| set.contains(n) && set.contains(&p.name))
+            });
+            if let Some(other) = other {
+                cx.push(
+                    Diagnostic::new(
+                        Code::ConflictingParams,
+                        param.span,
+                        format!("{owner} gives `{other}`, so `{}` cannot be swept", p.name),
+                    )
+                    .with_label(format!("conflicts with `{other}`"))
+                    .with_help(format!(
+                        "sweep `{other}` instead, or give the component `{}` in place of `{other}`",
+                        p.name
+                    )),
+                );
+                ok = false;
+                continue;
+            }
+        }
+        let from = eval_quantity(&range.from, &p.name, Some(p), &p.ty, cx);
+        let to = eval_quantity(&range.to, &p.name, Some(p), &p.ty, cx);
+        let (Some(from), Some(to)) = (from, to) else {
+            ok = false;
+            continue;
+        };
+        if !(check_range(p, from, &Value::Quantity(range.from.clone()), cx)
+            & check_range(p, to, &Value::Quantity(range.to.clone()), cx))
+        {
+            ok = false;
+            continue;
+        }
+        let mut steps: Option<f64> = None;
+        let mut log = false;
+        for o in options {
+            match (o.key.text.as_str(), &o.value) {
+                ("log", None) => log = true,
+                ("steps", Some(Value::Quantity(q))) if q.unit.is_none() => match q.number.parse::<f64>() {
+                    Ok(n) if n.fract() == 0.0 && (2.0..=MAX_SWEEP_POINTS as f64).contains(&n) => steps = Some(n),
+                    _ => {
+                        cx.push(
+                            Diagnostic::new(
+                                Code::Range,
+                                q.span,
+                                format!(
+                                    "`steps` must be a whole number in [2, {MAX_SWEEP_POINTS}], found {}",
+                                    q.number
+                                ),
+                            )
+                            .with_label("out of range")
+                            .with_help("`steps=N` gives N values including both ends"),
+                        );
+                        ok = false;
+                    }
+                },
+                (key, _) => {
+                    let help = closest(key, ["steps", "log"])
+                        .map(|c| format!("did you mean `{c}`?"))
+                        .unwrap_or_else(|| "a sweep takes `steps=N` and, optionally, `log`".into());
+                    cx.push(
+                        Diagnostic::new(Code::UnknownParam, o.span, format!("`sweep` has no option `{}`", o.key.text))
+                            .with_label("unknown option")
+                            .with_help(help),
+                    );
+                    ok = false;
+                }
+            }
+        }
+        let Some(n) = steps else {
+            if ok {
+                cx.push(
+                    Diagnostic::new(Code::MissingParam, s.span, "`sweep` needs `steps=N`")
+                        .with_label("how many values?")
+                        .with_help("write e.g. `sweep mat.s 10MN/m3..100MN/m3 steps=10 log`"),
+                );
+            }
+            ok = false;
+            continue;
+        };
+        if log && (from <= 0.0 || to <= 0.0) {
+            cx.push(
+                Diagnostic::new(Code::Range, range.span, "a `log` sweep needs both ends above zero")
+                    .with_label("not positive")
+                    .with_help("drop `log` for a linear sweep"),
+            );
+            ok = false;
+            continue;
+        }
+        let n = n as usize;
+        let values: Vec<f64> = (0..n)
+            .map(|i| {
+                let t = i as f64 / (n - 1) as f64;
+                if i + 1 == n {
+                    to
+                } else if log {
+                    from * (to / from).powf(t)
+                } else {
+                    from + (to - from) * t
+                }
+            })
+            .collect();
+        axes.push(SweepAxis { component: ci, param: pi, values, name: format!("{}.{}", component.text, p.name) });
+    }
+    if !ok {
+        return Some(None);
+    }
+    let total = axes.iter().try_fold(1usize, |acc, a| acc.checked_mul(a.values.len()));
+    if total.is_none_or(|t| t > MAX_SWEEP_POINTS) {
+        cx.push(
+            Diagnostic::new(
+                Code::Range,
+                span,
+                format!("the sweeps of track `{}` form more than {MAX_SWEEP_POINTS} points", track.name),
+            )
+            .with_label("grid too large")
+            .with_help("use fewer `steps`, or split the study into several files"),
+        );
+        return Some(None);
+    }
+    let total = total.unwrap_or(0);
+    // Work and memory, refused before any point is made.
+    let work = budget::Work {
+        elements: track.nodes.len().saturating_sub(1),
+        frequencies: track.grid.len(),
+        points: total,
+        designs: 1,
+    };
+    let ef = work.element_frequencies();
+    // The work of the file's other tracks (this one's solve as written is its own).
+    let own = budget::Work { points: 1, ..work }.element_frequencies();
+    let others = cx.work - own;
+    if cx.work + ef > cx.limits.work {
+        let mut d = budget::too_much_work(
+            &track.name,
+            &work,
+            &cx.limits,
+            span,
+            "this sweep",
+            "use fewer `steps` (a coarse sweep finds the region; sweep it again finely), or fewer sublayers or \
+             frequency points",
+        );
+        if others > 0.0 {
+            d.message += &format!(" (with the tracks above: {})", budget::count(cx.work + ef));
+        }
+        if !cx.refused {
+            cx.refused = true;
+            cx.push(d);
+        }
+        return Some(None);
+    }
+    let mut touched: Vec<usize> = axes.iter().map(|a| a.component).collect();
+    touched.sort_unstable();
+    touched.dedup();
+    let per_point =
+        budget::sweep_point_bytes(axes.len(), touched.len()) + budget::sweep_result_bytes(track.bands.len(), 0);
+    let need = total as f64 * per_point;
+    if cx.memory + need > cx.limits.memory {
+        cx.refused = true;
+        cx.push(budget::too_much_memory(
+            &format!("the sweep of track `{}` ({total} points)", track.name),
+            cx.memory + need,
+            &cx.limits,
+            span,
+            "this sweep",
+            "use fewer `steps`, or split the study into several files",
+        ));
+        return Some(None);
+    }
+    cx.work += ef;
+    cx.memory += need;
+    for &ci in &touched {
+        let src = track.components[ci].source;
+        if cx.profile_layers.iter().any(|(s, _)| *s == src) {
+            cx.push(
+                Diagnostic::new(
+                    Code::Structure,
+                    span,
+                    format!("`{}` takes its E from a `profile`: it cannot be swept", track.components[ci].name),
+                )
+                .with_label("profiled layer")
+                .with_help("sweep a layer with a plain `E=…`, or write one track per value"),
+            );
+            return Some(None);
+        }
+    }
+    let mut points = Vec::with_capacity(total);
+    let mut kinds = Vec::with_capacity(total);
+    let mut pick = vec![0usize; axes.len()];
+    for idx in 0..total {
+        // Mixed radix: the first axis varies slowest.
+        let mut rem = idx;
+        for (k, a) in axes.iter().enumerate().rev() {
+            pick[k] = rem % a.values.len();
+            rem /= a.values.len();
+        }
+        let point: Vec<f64> = axes.iter().zip(&pick).map(|(a, &i)| a.values[i]).collect();
+        let mut changed = Vec::with_capacity(touched.len());
+        for &ci in &touched {
+            let (values, schema, at) = &comp_values[ci];
+            let mut v = values.clone();
+            for (a, &x) in axes.iter().zip(&point) {
+                if a.component == ci {
+                    v.values[a.param] = Some(x);
+                    v.given[a.param] = Some(span);
+                }
+            }
+            match build_kind(schema, &v, cx, *at) {
+                Some(kind) => changed.push(kind),
+                None => return Some(None),
+            }
+        }
+        points.push(point);
+        kinds.push(changed);
+    }
+    let source = cx.source(span);
+    Some(Some(ir::Sweep {
+        track: usize::MAX,
+        parameters: axes.into_iter().map(|a| a.name).collect(),
+        values: points,
+        components: touched,
+        kinds,
+        source,
+    }))
+}
