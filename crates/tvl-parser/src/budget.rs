@@ -200,12 +200,8 @@ pub fn solve_work(model: &crate::ir::Model) -> f64 {
     }
     for s in &model.sweeps {
         let t = &model.tracks[s.track];
-        let w = Work {
-            elements: t.nodes.len().saturating_sub(1),
-            frequencies: t.grid.len(),
-            points: s.values.len(),
-            designs: 1,
-        };
+        let w =
+            Work { elements: t.nodes.len().saturating_sub(1), frequencies: t.grid.len(), points: s.len(), designs: 1 };
         total += w.element_frequencies();
     }
     total

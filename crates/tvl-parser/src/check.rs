@@ -134,22 +134,7 @@ pub fn check_limited(
     let source = source.as_ref();
     let (tree, mut diags) = syntax::parse(source);
     let mut registry = registry.clone();
-    let mut cx = Cx {
-        diags: Vec::new(),
-        sources: Vec::new(),
-        skip_plugins: None,
-        unloaded_kinds: false,
-        dir: dir.map(std::path::Path::to_path_buf),
-        allowed: allowed.to_vec(),
-        profiles: HashMap::new(),
-        profile_layers: Vec::new(),
-        implausible: 0,
-        limits: *limits,
-        elements: 0,
-        work: 0.0,
-        memory: 0.0,
-        refused: false,
-    };
+    let mut cx = Cx::new(dir, allowed, limits);
     load_plugins(&tree, &mut registry, plugins, &mut cx);
     let model = lower(&tree, &registry, &mut cx);
     if let Some(m) = &model {
@@ -197,6 +182,24 @@ struct Cx {
 }
 
 impl Cx {
+    fn new(dir: Option<&std::path::Path>, allowed: &[std::path::PathBuf], limits: &Limits) -> Cx {
+        Cx {
+            diags: Vec::new(),
+            sources: Vec::new(),
+            skip_plugins: None,
+            unloaded_kinds: false,
+            dir: dir.map(std::path::Path::to_path_buf),
+            allowed: allowed.to_vec(),
+            profiles: HashMap::new(),
+            profile_layers: Vec::new(),
+            implausible: 0,
+            limits: *limits,
+            elements: 0,
+            work: 0.0,
+            memory: 0.0,
+            refused: false,
+        }
+    }
     fn push(&mut self, d: Diagnostic) {
         self.diags.push(d);
     }

@@ -187,45 +187,140 @@ pub struct Limit {
 }
 
 /// The `sweep COMPONENT.PARAM FROM..TO steps=N [log]` statements of one track,
-/// combined into their full grid. Each grid point is a variant of the track with
-/// those parameter values, checked like any written value. A point keeps only
-/// the components it changes; [`Sweep::variant`] makes the whole track when it
-/// is solved, so a sweep of a long chain costs memory per point, not per node.
+/// combined into their full grid. The grid is kept as its axes, not as its
+/// points: point `i` (its values, [`Sweep::point`]; its track,
+/// [`Sweep::variant`]) is made when it is needed, so that checking a sweep of
+/// 100 000 points holds no more than its statements. Every point was checked
+/// like any written value when the model was built.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sweep {
     /// Index of the swept track in [`Model::tracks`].
     pub track: usize,
     /// `COMPONENT.PARAM` of each sweep statement, in statement order.
     pub parameters: Vec<String>,
-    /// Per grid point, the value of each parameter in SI (the first statement
-    /// varies slowest).
-    pub values: Vec<Vec<f64>>,
+    /// The values of each parameter, one axis per statement (the first
+    /// statement varies slowest).
+    pub axes: Vec<SweepAxis>,
     /// The components the sweep changes: indices into the track's components,
     /// ascending.
     pub components: Vec<usize>,
-    /// Per grid point, the kind of each of [`Sweep::components`] there.
-    pub kinds: Vec<Vec<ComponentKind>>,
+    /// How each of [`Sweep::components`] is made at a point.
+    pub kinds: Vec<SweptKind>,
     pub source: SourceId,
 }
 
 impl Sweep {
-    /// Number of grid points.
+    /// Number of grid points: the product of the axes' steps.
     pub fn len(&self) -> usize {
-        self.values.len()
+        self.axes.iter().map(|a| a.steps).product()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.values.is_empty()
+        self.len() == 0
+    }
+
+    /// The index on each axis of point `i` (mixed radix: the first axis
+    /// varies slowest).
+    fn picks(&self, i: usize) -> Vec<usize> {
+        let mut pick = vec![0; self.axes.len()];
+        let mut rem = i;
+        for (k, a) in self.axes.iter().enumerate().rev() {
+            pick[k] = rem % a.steps.max(1);
+            rem /= a.steps.max(1);
+        }
+        pick
+    }
+
+    /// The value of each parameter at point `i`, in SI, in statement order.
+    pub fn point(&self, i: usize) -> Vec<f64> {
+        self.axes.iter().zip(self.picks(i)).map(|(a, k)| a.value(k)).collect()
+    }
+
+    /// Every point's values, in order (`len()` vectors: for results, not for
+    /// checking).
+    pub fn points(&self) -> impl Iterator<Item = Vec<f64>> + '_ {
+        (0..self.len()).map(|i| self.point(i))
     }
 
     /// Point `i` as a whole track: `track` (the swept track as written) with
-    /// the point's components.
-    pub fn variant(&self, track: &Track, i: usize) -> Track {
-        let mut t = track.clone();
-        for (&ci, kind) in self.components.iter().zip(&self.kinds[i]) {
-            t.components[ci].kind = kind.clone();
+    /// the point's components. `None` when `i` is not a point of the grid.
+    pub fn variant(&self, track: &Track, i: usize) -> Option<Track> {
+        if i >= self.len() {
+            return None;
         }
-        t
+        let values = self.point(i);
+        let mut t = track.clone();
+        for (&ci, kind) in self.components.iter().zip(&self.kinds) {
+            let own: Vec<f64> = kind.axes.iter().map(|&a| values[a]).collect();
+            t.components.get_mut(ci)?.kind = kind.make(&own)?;
+        }
+        Some(t)
+    }
+}
+
+/// The values of one swept parameter: `steps` values from `from` to `to`
+/// (both included), evenly spaced, or evenly spaced in logarithm when `log`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepAxis {
+    pub from: f64,
+    pub to: f64,
+    /// At least 2.
+    pub steps: usize,
+    pub log: bool,
+}
+
+impl SweepAxis {
+    /// Value `k` of the axis (`0 ≤ k < steps`); the last is exactly `to`.
+    pub fn value(&self, k: usize) -> f64 {
+        let n = self.steps;
+        let t = k as f64 / (n - 1) as f64;
+        if k + 1 == n {
+            self.to
+        } else if self.log {
+            self.from * (self.to / self.from).powf(t)
+        } else {
+            self.from + (self.to - self.from) * t
+        }
+    }
+}
+
+/// How a swept component is made at a sweep point: the front end's lowering
+/// of its kind, with the swept parameters set to the point's values.
+#[derive(Clone)]
+pub struct SweptKind {
+    /// The axes (indices into [`Sweep::axes`]) that change this component,
+    /// ascending.
+    pub axes: Vec<usize>,
+    make: Arc<MakeKind>,
+}
+
+/// A swept component's lowering: the values of its axes → its kind.
+type MakeKind = dyn Fn(&[f64]) -> Option<ComponentKind> + Send + Sync;
+
+impl SweptKind {
+    /// `make` takes the values of `axes`, in that order, and gives the
+    /// component's kind (`None` for values it cannot lower; a checked model's
+    /// sweep has none).
+    pub fn new(axes: Vec<usize>, make: impl Fn(&[f64]) -> Option<ComponentKind> + Send + Sync + 'static) -> Self {
+        SweptKind { axes, make: Arc::new(make) }
+    }
+
+    /// The component's kind for the values of its axes.
+    pub fn make(&self, values: &[f64]) -> Option<ComponentKind> {
+        (self.make)(values)
+    }
+}
+
+impl fmt::Debug for SweptKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("SweptKind").field("axes", &self.axes).finish_non_exhaustive()
+    }
+}
+
+/// Two are equal when they are the same lowering (a clone of one another).
+impl PartialEq for SweptKind {
+    fn eq(&self, other: &Self) -> bool {
+        self.axes == other.axes && Arc::ptr_eq(&self.make, &other.make)
     }
 }
 

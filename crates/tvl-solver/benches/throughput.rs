@@ -95,7 +95,7 @@ fn sweep(c: &mut Criterion) {
     let sw = &model.sweeps[0];
     let mut g = c.benchmark_group("sweep_1000");
     g.sample_size(10);
-    let first = sw.variant(&model.tracks[sw.track], 0);
+    let first = sw.variant(&model.tracks[sw.track], 0).expect("point 0 of a checked sweep");
     g.throughput(Throughput::Elements(elements(&first) * first.grid.len() as u64 * 1000));
     for threads in [1usize, 2] {
         g.bench_function(BenchmarkId::new("threads", threads), |b| {

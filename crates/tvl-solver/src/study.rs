@@ -62,15 +62,18 @@ pub fn solve_sweep(
         let values: Vec<String> = sweep
             .parameters
             .iter()
-            .zip(&sweep.values[i])
-            .map(|(p, v)| format!("{p} = {}", crate::error::si(*v)))
+            .zip(sweep.point(i))
+            .map(|(p, v)| format!("{p} = {}", crate::error::si(v)))
             .collect();
         e.at_sweep_point(&values.join(", "), model.tracks[sweep.track].source, sweep.source)
     };
     let base = &model.tracks[sweep.track];
     // Each point's track is made when it is solved, and dropped after.
     let point = |i: usize| -> Result<PointResult, SolveError> {
-        let variant = sweep.variant(base, i);
+        let variant = sweep.variant(base, i).ok_or_else(|| SolveError::InvalidModel {
+            track: base.name.clone(),
+            message: format!("sweep point {i} cannot be made"),
+        })?;
         let sol = solve_track_floor(&variant, one).map_err(|e| at_point(i, e))?;
         let mut ils = Vec::with_capacity(comparisons.len());
         for c in &comparisons {
@@ -101,7 +104,7 @@ pub fn solve_sweep(
     let mut out = SweepSolution {
         track: sweep.track,
         parameters: sweep.parameters.clone(),
-        values: sweep.values.clone(),
+        values: sweep.points().collect(),
         nominal_hz,
         floor_velocity_db: Vec::with_capacity(results.len()),
         floor_force_db: Vec::with_capacity(results.len()),

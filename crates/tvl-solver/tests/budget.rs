@@ -87,7 +87,7 @@ fn measured(model: &tvl_parser::ir::Model) -> f64 {
     for s in &model.sweeps {
         let base = &model.tracks[s.track];
         for i in 0..s.len() {
-            let v = s.variant(base, i);
+            let v = s.variant(base, i).unwrap();
             total += Plan::new(&v).unwrap().elements().len() as f64 * v.grid.len() as f64;
         }
     }
@@ -164,6 +164,55 @@ fn the_work_limit_is_a_sharp_edge() {
             assert!(text[at.start..at.end].starts_with("sweep pad.s"), "{}", &text[at.start..at.end]);
         } else {
             assert_eq!(checked.model.unwrap().sweeps[0].len(), steps);
+        }
+    }
+}
+
+/// Bytes at the peak of checking `text` within `limits`, and the checked file.
+fn check_peak(text: &str, limits: &Limits) -> (usize, tvl_parser::Checked) {
+    PEAK.store(LIVE.load(Ordering::Relaxed), Ordering::Relaxed);
+    let before = LIVE.load(Ordering::Relaxed);
+    let checked = check_limited(text, &Registry::builtin(), Plugins::Unsupported, None, &[], limits);
+    (PEAK.load(Ordering::Relaxed).saturating_sub(before), checked)
+}
+
+/// A sweep is kept as its axes: checking a file with a 10 000-point sweep
+/// takes about the memory of the same file without it (issue 15 §3), on the
+/// command line's limits and the language server's. When each point's
+/// components were built at check time, the sweeps below took 25 to 37
+/// times the memory of the file without them.
+#[test]
+fn a_ten_thousand_point_sweep_checks_in_the_memory_of_its_statements() {
+    let _one = serial();
+    let base = "track t {\n  frequency 10Hz..400Hz points=100\n  mass_spring axle mass=1200kg k=500MN/m damp=10%\n  \
+                mass sleeper mass=300kg\n  spread angle=26.6deg length=2.6m width=0.3m\n  \
+                mat pad thickness=25mm s=20MN/m3 damp=10%\n  layer l0 thickness=0.5m rho=1800kg/m3 E=150MPa damp=15%\n  \
+                rock floor rho=2700kg/m3 cp=5000m/s\n  load axle 1kN\n";
+    let sweeps = [
+        // One axis of 10 000 values.
+        "  sweep pad.s 10MN/m3..40MN/m3 steps=10000 log\n",
+        // Two axes of one component: 10 000 combinations of its parameters.
+        "  sweep pad.s 10MN/m3..40MN/m3 steps=100\n  sweep pad.damp 1%..20% steps=100\n",
+        // Two components.
+        "  sweep pad.s 10MN/m3..40MN/m3 steps=100\n  sweep l0.E 100MPa..200MPa steps=100\n",
+    ];
+    for limits in [Limits::CLI, Limits::EDITOR] {
+        let (without, checked) = check_peak(&format!("{base}}}\n"), &limits);
+        assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+        for sweep in sweeps {
+            let text = format!("{base}{sweep}}}\n");
+            let (with, checked) = check_peak(&text, &limits);
+            assert!(!checked.has_errors(), "{text}\n{:?}", checked.diagnostics);
+            let model = checked.model.expect("a model");
+            assert_eq!(model.sweeps[0].len(), 10_000, "{text}");
+            assert!(with <= 2 * without, "{sweep}: {with} bytes with the sweep, {without} without");
+            // Its points are still there when asked for: the last is the end of each range.
+            let sw = &model.sweeps[0];
+            let last = sw.point(sw.len() - 1);
+            let ends: Vec<f64> = sw.axes.iter().map(|a| a.to).collect();
+            assert_eq!(last, ends);
+            assert!(sw.variant(&model.tracks[0], sw.len() - 1).is_some());
+            assert!(sw.variant(&model.tracks[0], sw.len()).is_none());
         }
     }
 }

@@ -49,7 +49,7 @@ fn each_point_equals_the_track_written_out() {
     ));
     let sweep = &swept.sweeps[0];
     assert_eq!(sweep.parameters, ["mat.s", "mat.thickness"]);
-    assert_eq!(sweep.values.len(), 6);
+    assert_eq!(sweep.len(), 6);
     let sol = solve_sweep(&swept, sweep, SolveOptions::threads(1), &|_| {}).unwrap();
     let s_values = ["10MN/m3", "20MN/m3", "40MN/m3"];
     let h_values = ["50mm", "100mm"];
@@ -57,8 +57,8 @@ fn each_point_equals_the_track_written_out() {
     for (i, s) in s_values.iter().enumerate() {
         for (j, h) in h_values.iter().enumerate() {
             let p = i * 2 + j;
-            assert!((sweep.values[p][0] - [10e6, 20e6, 40e6][i]).abs() < 1e-6 * 40e6);
-            assert!((sweep.values[p][1] - [0.05, 0.1][j]).abs() < 1e-15);
+            assert!((sweep.point(p)[0] - [10e6, 20e6, 40e6][i]).abs() < 1e-6 * 40e6);
+            assert!((sweep.point(p)[1] - [0.05, 0.1][j]).abs() < 1e-15);
             let direct = solve_model_floor(&model(&with_mat(s, h, "")), SolveOptions::threads(1)).unwrap();
             let lv = &direct.tracks[1].bands.floor_velocity_db;
             let il = &direct.comparisons[0].bands.il_acceleration_db;

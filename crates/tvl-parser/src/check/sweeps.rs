@@ -3,7 +3,7 @@
 
 use super::kind::build_kind;
 use super::track::unknown_component;
-use super::{budget, check_range, eval_quantity, list, Cx, Values};
+use super::{budget, check_range, eval_quantity, list, Cx, Limits, Values};
 use crate::diagnostic::{Code, Diagnostic, Span};
 use crate::ir;
 use crate::registry::{KindSchema, ParamType};
@@ -14,10 +14,10 @@ use crate::syntax::{Stmt, StmtKind, Value};
 pub const MAX_SWEEP_POINTS: usize = 100_000;
 
 /// One checked `sweep` statement.
-struct SweepAxis {
+struct Axis {
     component: usize,
     param: usize,
-    values: Vec<f64>,
+    values: ir::SweepAxis,
     name: String,
 }
 
@@ -31,7 +31,7 @@ pub(super) fn lower_sweeps(
     cx: &mut Cx,
 ) -> Option<Option<ir::Sweep>> {
     let first = stmts.first()?;
-    let mut axes: Vec<SweepAxis> = Vec::new();
+    let mut axes: Vec<Axis> = Vec::new();
     let mut ok = true;
     let mut span = first.span;
     for s in stmts {
@@ -178,25 +178,13 @@ pub(super) fn lower_sweeps(
             ok = false;
             continue;
         }
-        let n = n as usize;
-        let values: Vec<f64> = (0..n)
-            .map(|i| {
-                let t = i as f64 / (n - 1) as f64;
-                if i + 1 == n {
-                    to
-                } else if log {
-                    from * (to / from).powf(t)
-                } else {
-                    from + (to - from) * t
-                }
-            })
-            .collect();
-        axes.push(SweepAxis { component: ci, param: pi, values, name: format!("{}.{}", component.text, p.name) });
+        let values = ir::SweepAxis { from, to, steps: n as usize, log };
+        axes.push(Axis { component: ci, param: pi, values, name: format!("{}.{}", component.text, p.name) });
     }
     if !ok {
         return Some(None);
     }
-    let total = axes.iter().try_fold(1usize, |acc, a| acc.checked_mul(a.values.len()));
+    let total = axes.iter().try_fold(1usize, |acc, a| acc.checked_mul(a.values.steps));
     if total.is_none_or(|t| t > MAX_SWEEP_POINTS) {
         cx.push(
             Diagnostic::new(
@@ -275,42 +263,62 @@ pub(super) fn lower_sweeps(
             return Some(None);
         }
     }
-    let mut points = Vec::with_capacity(total);
-    let mut kinds = Vec::with_capacity(total);
+    // Every point is checked as it will be solved, one at a time: its kinds
+    // are made and dropped, so that the check holds no point.
     let mut pick = vec![0usize; axes.len()];
     for idx in 0..total {
-        // Mixed radix: the first axis varies slowest.
+        // Mixed radix: the first axis varies slowest (as `ir::Sweep::point`).
         let mut rem = idx;
         for (k, a) in axes.iter().enumerate().rev() {
-            pick[k] = rem % a.values.len();
-            rem /= a.values.len();
+            pick[k] = rem % a.values.steps;
+            rem /= a.values.steps;
         }
-        let point: Vec<f64> = axes.iter().zip(&pick).map(|(a, &i)| a.values[i]).collect();
-        let mut changed = Vec::with_capacity(touched.len());
         for &ci in &touched {
             let (values, schema, at) = &comp_values[ci];
-            let mut v = values.clone();
-            for (a, &x) in axes.iter().zip(&point) {
-                if a.component == ci {
-                    v.values[a.param] = Some(x);
-                    v.given[a.param] = Some(span);
-                }
-            }
-            match build_kind(schema, &v, cx, *at) {
-                Some(kind) => changed.push(kind),
-                None => return Some(None),
+            let own: Vec<(usize, f64)> = axes
+                .iter()
+                .zip(&pick)
+                .filter(|(a, _)| a.component == ci)
+                .map(|(a, &k)| (a.param, a.values.value(k)))
+                .collect();
+            if build_kind(schema, &at_point(values, &own, span), cx, *at).is_none() {
+                return Some(None);
             }
         }
-        points.push(point);
-        kinds.push(changed);
     }
+    let kinds = touched
+        .iter()
+        .map(|&ci| {
+            let (values, schema, at) = &comp_values[ci];
+            let own: Vec<usize> = (0..axes.len()).filter(|&k| axes[k].component == ci).collect();
+            let params: Vec<usize> = own.iter().map(|&k| axes[k].param).collect();
+            let (values, schema, at) = (values.clone(), (*schema).clone(), *at);
+            ir::SweptKind::new(own, move |x: &[f64]| {
+                let set: Vec<(usize, f64)> = params.iter().copied().zip(x.iter().copied()).collect();
+                // Checked above: no diagnostic is left to report.
+                let mut scratch = Cx::new(None, &[], &Limits::CLI);
+                build_kind(&schema, &at_point(&values, &set, span), &mut scratch, at)
+            })
+        })
+        .collect();
     let source = cx.source(span);
     Some(Some(ir::Sweep {
         track: usize::MAX,
-        parameters: axes.into_iter().map(|a| a.name).collect(),
-        values: points,
+        parameters: axes.iter().map(|a| a.name.clone()).collect(),
+        axes: axes.iter().map(|a| a.values).collect(),
         components: touched,
         kinds,
         source,
     }))
+}
+
+/// A component's values with the swept parameters `set` (index, SI value)
+/// given by the sweep statement at `span`.
+fn at_point(values: &Values, set: &[(usize, f64)], span: Span) -> Values {
+    let mut v = values.clone();
+    for &(param, x) in set {
+        v.values[param] = Some(x);
+        v.given[param] = Some(span);
+    }
+    v
 }
