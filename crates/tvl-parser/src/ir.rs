@@ -291,6 +291,10 @@ pub struct SweptKind {
     /// The axes (indices into [`Sweep::axes`]) that change this component,
     /// ascending.
     pub axes: Vec<usize>,
+    /// The component as written, and the index in its kind's parameters of
+    /// what each of `axes` sets: with the kind, what the lowering depends on.
+    pub written: ComponentKind,
+    pub params: Vec<usize>,
     make: Arc<MakeKind>,
 }
 
@@ -301,8 +305,13 @@ impl SweptKind {
     /// `make` takes the values of `axes`, in that order, and gives the
     /// component's kind (`None` for values it cannot lower; a checked model's
     /// sweep has none).
-    pub fn new(axes: Vec<usize>, make: impl Fn(&[f64]) -> Option<ComponentKind> + Send + Sync + 'static) -> Self {
-        SweptKind { axes, make: Arc::new(make) }
+    pub fn new(
+        axes: Vec<usize>,
+        written: ComponentKind,
+        params: Vec<usize>,
+        make: impl Fn(&[f64]) -> Option<ComponentKind> + Send + Sync + 'static,
+    ) -> Self {
+        SweptKind { axes, written, params, make: Arc::new(make) }
     }
 
     /// The component's kind for the values of its axes.
@@ -313,14 +322,19 @@ impl SweptKind {
 
 impl fmt::Debug for SweptKind {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct("SweptKind").field("axes", &self.axes).finish_non_exhaustive()
+        f.debug_struct("SweptKind")
+            .field("axes", &self.axes)
+            .field("written", &self.written)
+            .field("params", &self.params)
+            .finish_non_exhaustive()
     }
 }
 
-/// Two are equal when they are the same lowering (a clone of one another).
+/// Two are equal when they sweep the same parameters of the same component
+/// as written (the lowering is then the same: the kind's).
 impl PartialEq for SweptKind {
     fn eq(&self, other: &Self) -> bool {
-        self.axes == other.axes && Arc::ptr_eq(&self.make, &other.make)
+        self.axes == other.axes && self.written == other.written && self.params == other.params
     }
 }
 

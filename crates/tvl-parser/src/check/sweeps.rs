@@ -292,9 +292,10 @@ pub(super) fn lower_sweeps(
             let (values, schema, at) = &comp_values[ci];
             let own: Vec<usize> = (0..axes.len()).filter(|&k| axes[k].component == ci).collect();
             let params: Vec<usize> = own.iter().map(|&k| axes[k].param).collect();
-            let (values, schema, at) = (values.clone(), (*schema).clone(), *at);
-            ir::SweptKind::new(own, move |x: &[f64]| {
-                let set: Vec<(usize, f64)> = params.iter().copied().zip(x.iter().copied()).collect();
+            let written = track.components[ci].kind.clone();
+            let (values, schema, at, set_params) = (values.clone(), (*schema).clone(), *at, params.clone());
+            ir::SweptKind::new(own, written, params, move |x: &[f64]| {
+                let set: Vec<(usize, f64)> = set_params.iter().copied().zip(x.iter().copied()).collect();
                 // Checked above: no diagnostic is left to report.
                 let mut scratch = Cx::new(None, &[], &Limits::CLI);
                 build_kind(&schema, &at_point(&values, &set, span), &mut scratch, at)
