@@ -354,6 +354,26 @@ fn lower(tree: &SyntaxTree, registry: &Registry, cx: &mut Cx) -> Option<ir::Mode
         }
     }
 
+    let comparisons = lower_comparisons(&compares, &names, &tracks, ok, cx);
+    ok = ok && compared_sweeps_fit(&sweeps, &comparisons, &tracks, cx);
+    let (transfers, limit) =
+        excitations::lower_levels(&level_stmts, &tree.broken_transfers, ok.then_some(&tracks[..]), cx);
+    let excitations = excitations::lower_excitations(&track_blocks, registry, ok.then_some(&tracks[..]), cx);
+    let costs = choices::lower_costs(&track_blocks, ok.then_some(&tracks[..]), cx);
+    let choices = choices::lower_choices(&track_blocks, registry, ok.then_some(&tracks[..]), cx);
+    ok.then_some(ir::Model { tracks, comparisons, sweeps, transfers, limit, excitations, costs, choices })
+}
+
+/// The `compare T… against R` statements: each names defined tracks, not
+/// itself, once per pair; when every track lowered (`ok`), the tracks share a
+/// grid and (a warning otherwise) one excitation.
+fn lower_comparisons(
+    compares: &[&Stmt],
+    names: &HashMap<String, (usize, Span)>,
+    tracks: &[ir::Track],
+    ok: bool,
+    cx: &mut Cx,
+) -> Vec<ir::Comparison> {
     let mut comparisons = Vec::new();
     let mut pairs: HashMap<(usize, usize), Span> = HashMap::new();
     for s in compares {
@@ -425,42 +445,44 @@ fn lower(tree: &SyntaxTree, registry: &Registry, cx: &mut Cx) -> Option<ir::Mode
             }
         }
     }
-    // A swept track's results grow with the comparisons it is in.
-    if ok {
-        for sw in &sweeps {
-            let compared = comparisons.iter().filter(|c| c.track == sw.track).count();
-            if compared == 0 {
-                continue;
-            }
-            let bands = tracks[sw.track].bands.len();
-            let more =
-                sw.len() as f64 * (budget::sweep_result_bytes(bands, compared) - budget::sweep_result_bytes(bands, 0));
-            if cx.memory + more > cx.limits.memory {
-                let span = cx.sources[sw.source.0 as usize];
-                cx.push(budget::too_much_memory(
-                    &format!(
-                        "the sweep of track `{}` ({} points, compared against {compared} tracks)",
-                        tracks[sw.track].name,
-                        sw.len()
-                    ),
-                    cx.memory + more,
-                    &cx.limits,
-                    span,
-                    "this sweep",
-                    "use fewer `steps` or comparisons, or split the study into several files",
-                ));
-                ok = false;
-                break;
-            }
-            cx.memory += more;
+    comparisons
+}
+
+/// A swept track's results grow with the comparisons it is in: their
+/// memory, against the file's limit (counted when it fits).
+fn compared_sweeps_fit(
+    sweeps: &[ir::Sweep],
+    comparisons: &[ir::Comparison],
+    tracks: &[ir::Track],
+    cx: &mut Cx,
+) -> bool {
+    for sw in sweeps {
+        let compared = comparisons.iter().filter(|c| c.track == sw.track).count();
+        if compared == 0 {
+            continue;
         }
+        let bands = tracks[sw.track].bands.len();
+        let more =
+            sw.len() as f64 * (budget::sweep_result_bytes(bands, compared) - budget::sweep_result_bytes(bands, 0));
+        if cx.memory + more > cx.limits.memory {
+            let span = cx.sources[sw.source.0 as usize];
+            cx.push(budget::too_much_memory(
+                &format!(
+                    "the sweep of track `{}` ({} points, compared against {compared} tracks)",
+                    tracks[sw.track].name,
+                    sw.len()
+                ),
+                cx.memory + more,
+                &cx.limits,
+                span,
+                "this sweep",
+                "use fewer `steps` or comparisons, or split the study into several files",
+            ));
+            return false;
+        }
+        cx.memory += more;
     }
-    let (transfers, limit) =
-        excitations::lower_levels(&level_stmts, &tree.broken_transfers, ok.then_some(&tracks[..]), cx);
-    let excitations = excitations::lower_excitations(&track_blocks, registry, ok.then_some(&tracks[..]), cx);
-    let costs = choices::lower_costs(&track_blocks, ok.then_some(&tracks[..]), cx);
-    let choices = choices::lower_choices(&track_blocks, registry, ok.then_some(&tracks[..]), cx);
-    ok.then_some(ir::Model { tracks, comparisons, sweeps, transfers, limit, excitations, costs, choices })
+    true
 }
 
 /// The loads of a track summed per node, by node name (nodes whose loads

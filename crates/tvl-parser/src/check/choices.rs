@@ -6,8 +6,8 @@ use super::track::{layer_thick_enough, unknown_component};
 use super::{check_range, closest, eval_value, list, validate, Cx};
 use crate::diagnostic::{Code, Diagnostic, Span};
 use crate::ir;
-use crate::registry::{cost_schema, ParamType, Registry};
-use crate::syntax::{Ident, Item, Stmt, StmtKind, TrackBlock, Value};
+use crate::registry::{cost_schema, KindSchema, ParamSchema, ParamType, Registry};
+use crate::syntax::{Ident, Item, Opt, Stmt, StmtKind, TrackBlock, Value};
 
 /// Lower every `cost` statement of the track blocks (names checked when every
 /// track lowered).
@@ -155,33 +155,8 @@ pub(super) fn lower_choices(
             seen.push((key.clone(), s.span));
             // A parameter whose alternative is written cannot be chosen.
             let written = params.iter().find(|o| o.key.text == param.text);
-            if written.is_none() {
-                if let Some(alt) = schema.alternative_of(&param.text) {
-                    let other = params.iter().find(|o| {
-                        o.key.text != param.text
-                            && alt.sets.iter().flatten().any(|n| *n == o.key.text)
-                            && !alt.sets.iter().any(|set| set.contains(&param.text) && set.contains(&o.key.text))
-                    });
-                    if let Some(o) = other {
-                        cx.push(
-                            Diagnostic::new(
-                                Code::ConflictingParams,
-                                param.span,
-                                format!(
-                                    "`{} {}` gives `{}`, so `{}` cannot be chosen",
-                                    kind.text, component.text, o.key.text, param.text
-                                ),
-                            )
-                            .with_label("conflicts")
-                            .with_related(o.span, "given here")
-                            .with_help(format!(
-                                "choose `{}` instead, or write `{}` in the component",
-                                o.key.text, param.text
-                            )),
-                        );
-                        continue;
-                    }
-                }
+            if written.is_none() && !alternative_free(schema, params, kind, component, param, cx) {
+                continue;
             }
             if values.len() < 2 {
                 cx.push(
@@ -194,52 +169,10 @@ pub(super) fn lower_choices(
                 );
                 continue;
             }
-            let mut ok = true;
-            let mut si = Vec::new();
-            for v in values {
-                match eval_value(v, p, cx) {
-                    Some(x) if check_range(p, x, v, cx) => si.push(x),
-                    _ => ok = false,
-                }
-            }
-            if !ok {
+            let Some(si) = choice_values(values, p, kind, component, param, params, cx) else {
                 continue;
-            }
-            // What a design with one of these values would fail on, said here,
-            // so that `tvl check` passes only files `tvl optimize` can search.
-            for (v, &x) in values.iter().zip(&si) {
-                let fails = match (kind.text.as_str(), param.text.as_str()) {
-                    ("layer", "thickness") => !layer_thick_enough(x, v.span(), cx),
-                    ("mass_spring", "mass") if x <= 0.0 && given(params, "f0") && !given(params, "k") => {
-                        cx.push(
-                            Diagnostic::new(Code::Range, v.span(), "`f0` with a zero mass gives no stiffness")
-                                .with_label("k = m(2πf0)² = 0 in this design")
-                                .with_help(format!(
-                                    "`{} {}` gives `f0`: choose masses above zero",
-                                    kind.text, component.text
-                                )),
-                        );
-                        true
-                    }
-                    _ => false,
-                };
-                ok &= !fails;
-            }
-            for (j, (v, x)) in values.iter().zip(&si).enumerate() {
-                if let Some(i) = si[..j].iter().position(|y| y == x) {
-                    cx.push(
-                        Diagnostic::new(
-                            Code::WarnDuplicateChoice,
-                            v.span(),
-                            format!("`choose {key}` lists {} twice", value_text(&values[i])),
-                        )
-                        .with_label("the same value again")
-                        .with_related(values[i].span(), "first here")
-                        .with_help("each value is one more design to solve: list it once"),
-                    );
-                }
-            }
-            if !ok || tracks.is_none() {
+            };
+            if tracks.is_none() {
                 continue;
             }
             let (target, replace) = match written {
@@ -261,6 +194,99 @@ pub(super) fn lower_choices(
     }
     out.extend(lower_alternatives(blocks, registry, tracks, cx));
     out
+}
+
+/// Whether `param` may be chosen although the component does not write it:
+/// not when it gives an alternative of it instead (`k` for a chosen `s`).
+fn alternative_free(
+    schema: &KindSchema,
+    params: &[Opt],
+    kind: &Ident,
+    component: &Ident,
+    param: &Ident,
+    cx: &mut Cx,
+) -> bool {
+    let Some(alt) = schema.alternative_of(&param.text) else {
+        return true;
+    };
+    let other = params.iter().find(|o| {
+        o.key.text != param.text
+            && alt.sets.iter().flatten().any(|n| *n == o.key.text)
+            && !alt.sets.iter().any(|set| set.contains(&param.text) && set.contains(&o.key.text))
+    });
+    let Some(o) = other else {
+        return true;
+    };
+    cx.push(
+        Diagnostic::new(
+            Code::ConflictingParams,
+            param.span,
+            format!("`{} {}` gives `{}`, so `{}` cannot be chosen", kind.text, component.text, o.key.text, param.text),
+        )
+        .with_label("conflicts")
+        .with_related(o.span, "given here")
+        .with_help(format!("choose `{}` instead, or write `{}` in the component", o.key.text, param.text)),
+    );
+    false
+}
+
+/// The values of `choose KEY V1 V2 …` in SI, each checked as the parameter
+/// `p` and for what a design with it would fail on (said here, so that
+/// `tvl check` passes only files `tvl optimize` can search); a value listed
+/// twice is a warning. `None` when one does not check.
+fn choice_values(
+    values: &[Value],
+    p: &ParamSchema,
+    kind: &Ident,
+    component: &Ident,
+    param: &Ident,
+    params: &[Opt],
+    cx: &mut Cx,
+) -> Option<Vec<f64>> {
+    let key = format!("{}.{}", component.text, param.text);
+    let mut ok = true;
+    let mut si = Vec::new();
+    for v in values {
+        match eval_value(v, p, cx) {
+            Some(x) if check_range(p, x, v, cx) => si.push(x),
+            _ => ok = false,
+        }
+    }
+    if !ok {
+        return None;
+    }
+    // What a design with one of these values would fail on, said here,
+    // so that `tvl check` passes only files `tvl optimize` can search.
+    for (v, &x) in values.iter().zip(&si) {
+        let fails = match (kind.text.as_str(), param.text.as_str()) {
+            ("layer", "thickness") => !layer_thick_enough(x, v.span(), cx),
+            ("mass_spring", "mass") if x <= 0.0 && given(params, "f0") && !given(params, "k") => {
+                cx.push(
+                    Diagnostic::new(Code::Range, v.span(), "`f0` with a zero mass gives no stiffness")
+                        .with_label("k = m(2πf0)² = 0 in this design")
+                        .with_help(format!("`{} {}` gives `f0`: choose masses above zero", kind.text, component.text)),
+                );
+                true
+            }
+            _ => false,
+        };
+        ok &= !fails;
+    }
+    for (j, (v, x)) in values.iter().zip(&si).enumerate() {
+        if let Some(i) = si[..j].iter().position(|y| y == x) {
+            cx.push(
+                Diagnostic::new(
+                    Code::WarnDuplicateChoice,
+                    v.span(),
+                    format!("`choose {key}` lists {} twice", value_text(&values[i])),
+                )
+                .with_label("the same value again")
+                .with_related(values[i].span(), "first here")
+                .with_help("each value is one more design to solve: list it once"),
+            );
+        }
+    }
+    ok.then_some(si)
 }
 
 /// The text of `key=value` options, as a statement would write them.

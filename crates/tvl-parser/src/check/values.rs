@@ -360,7 +360,52 @@ pub(super) fn validate(
         }
     }
 
-    // Alternatives: at most one set, each complete; exactly one when required.
+    complete &= alternatives_complete(schema, &given, &suggested, owner, at, cx);
+    // Required parameters outside alternatives; defaults.
+    for (i, p) in schema.params.iter().enumerate() {
+        if given[i].is_some() {
+            continue;
+        }
+        if schema.alternative_of(&p.name).is_some() {
+            continue;
+        }
+        match p.default {
+            Some(d) => values[i] = Some(d),
+            None if suggested.contains(&p.name.as_str()) => complete = false,
+            None => {
+                cx.push(
+                    Diagnostic::new(Code::MissingParam, at, format!("{owner} needs `{}`", p.name))
+                        .with_label(format!("`{}` missing", p.name))
+                        .with_help(format!("add `{}` ({})", example_for(p), p.doc)),
+                );
+                complete = false;
+            }
+        }
+    }
+    // Defaults of untouched alternative members (damp, loss, mass).
+    for (i, p) in schema.params.iter().enumerate() {
+        if values[i].is_none() && given[i].is_none() {
+            if let Some(d) = p.default {
+                values[i] = Some(d);
+            }
+        }
+    }
+    Values { values, given, complete }
+}
+
+/// The alternatives of a schema against the parameters `given`: at most one
+/// set, each complete; exactly one when required. Parameters an unknown key
+/// was taken for (`suggested`) are not reported missing again. Whether all
+/// hold.
+fn alternatives_complete(
+    schema: &KindSchema,
+    given: &[Option<Span>],
+    suggested: &[&str],
+    owner: &str,
+    at: Span,
+    cx: &mut Cx,
+) -> bool {
+    let mut complete = true;
     for alt in &schema.alternatives {
         let touched: Vec<(usize, Vec<usize>)> = alt
             .sets
@@ -424,36 +469,7 @@ pub(super) fn validate(
             complete = false;
         }
     }
-    // Required parameters outside alternatives; defaults.
-    for (i, p) in schema.params.iter().enumerate() {
-        if given[i].is_some() {
-            continue;
-        }
-        if schema.alternative_of(&p.name).is_some() {
-            continue;
-        }
-        match p.default {
-            Some(d) => values[i] = Some(d),
-            None if suggested.contains(&p.name.as_str()) => complete = false,
-            None => {
-                cx.push(
-                    Diagnostic::new(Code::MissingParam, at, format!("{owner} needs `{}`", p.name))
-                        .with_label(format!("`{}` missing", p.name))
-                        .with_help(format!("add `{}` ({})", example_for(p), p.doc)),
-                );
-                complete = false;
-            }
-        }
-    }
-    // Defaults of untouched alternative members (damp, loss, mass).
-    for (i, p) in schema.params.iter().enumerate() {
-        if values[i].is_none() && given[i].is_none() {
-            if let Some(d) = p.default {
-                values[i] = Some(d);
-            }
-        }
-    }
-    Values { values, given, complete }
+    complete
 }
 
 /// The unit a practising engineer writes a quantity of this dimension in:
