@@ -17,7 +17,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
 use tvl_parser::ir::{ExternalStiffness, RawStiffness};
-use tvl_parser::registry::{Bound, KindSchema, NeedsSpread, Origin, ParamSchema, ParamType, Typical, BUILTIN_KINDS};
+use tvl_parser::registry::{Bound, KindSchema, NeedsSpread, Origin, ParamSchema, ParamType, Typical};
 use tvl_parser::render::escape_controls;
 use tvl_parser::units::Dimension;
 use tvl_parser::{PluginHost, Registry};
@@ -143,11 +143,12 @@ impl Library {
 /// A plugin's typical range as the registry holds it: shown in its unit
 /// when that is a unit tvl reads of the parameter's dimension, else in SI.
 fn typical(t: &tvl_plugin::host::TypicalRange, dim: Dimension, plugin: &str) -> Typical {
-    let fits = tvl_parser::units::parse_unit(&t.unit).is_ok_and(|u| u.dim == dim);
+    let unit = tvl_parser::units::parse_unit(&t.unit).ok().filter(|u| u.dim == dim);
     Typical {
         lo: t.min,
         hi: t.max,
-        unit: if fits { t.unit.clone() } else { dim.si_unit() },
+        unit: if unit.is_some() { t.unit.clone() } else { dim.si_unit() },
+        factor: unit.map_or(1.0, |u| u.to_si(1.0)),
         source: if t.source.is_empty() { format!("the plugin `{plugin}`") } else { t.source.clone() },
     }
 }
@@ -188,7 +189,7 @@ pub fn not_a_library(path: &Path) -> Option<&'static str> {
 /// The names a plugin kind may not take: the built-in kinds and the statement
 /// keywords (documented in docs/plugins.md and the C header).
 fn reserved() -> Vec<&'static str> {
-    let mut reserved: Vec<&str> = BUILTIN_KINDS.to_vec();
+    let mut reserved = tvl_parser::registry::builtin_kinds();
     reserved.extend(tvl_parser::syntax::KEYWORDS);
     reserved
 }

@@ -100,7 +100,7 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
         // The E of each slice of a layer with `E=PROFILE`.
         for t in &model.tracks {
             for c in &t.components {
-                if let tvl_parser::ir::ComponentKind::Layer { thickness, slice_e: Some(es), .. } = &c.kind {
+                if let Some(tvl_solver::kinds::layer::Layer { thickness, slice_e: Some(es), .. }) = c.kind.get() {
                     let h = thickness / es.len() as f64;
                     let list: Vec<String> = es
                         .iter()

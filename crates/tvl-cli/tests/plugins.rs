@@ -1137,7 +1137,7 @@ fn the_header_and_the_docs_list_every_reserved_name() {
         text.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).map(str::to_owned).collect()
     };
     let (h, d) = (words(header_list), words(docs_list));
-    for name in tvl_parser::registry::BUILTIN_KINDS.iter().chain(tvl_parser::syntax::KEYWORDS.iter()) {
+    for name in tvl_parser::registry::builtin_kinds().iter().chain(tvl_parser::syntax::KEYWORDS.iter()) {
         assert!(h.iter().any(|w| w == name), "`{name}` is reserved but not listed in tvl_plugin.h");
         assert!(d.iter().any(|w| w == name), "`{name}` is reserved but not listed in docs/plugins.md");
     }

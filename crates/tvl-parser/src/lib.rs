@@ -4,9 +4,11 @@
 //! dimensions ([`units`]), validates component parameters against the schemas
 //! of the kind [`registry`], and lowers a file to the [`ir::Model`] the solver
 //! consumes ([`check()`]). It reports every problem at once as [`Diagnostic`]s
-//! and renders them ([`render`]); [`format`](mod@format) lays a file out canonically. It
-//! knows nothing of solving, and loads no library itself: plugin statements go
-//! through a caller's [`PluginHost`].
+//! and renders them ([`render`]); [`format`](mod@format) lays a file out canonically.
+//! The component kinds come from the solver's kind table
+//! (`tvl_solver::kinds`: each kind's schema and lowering beside its physics);
+//! nothing else of the solver is used here. It loads no library itself:
+//! plugin statements go through a caller's [`PluginHost`].
 
 pub mod budget;
 pub mod check;

@@ -2,7 +2,7 @@
 //! every built-in kind and every parameter of each kind (and of `spread`,
 //! `load` and `frequency`) must be documented in `docs/language.md`.
 
-use tvl_parser::registry::{KindSchema, BUILTIN_KINDS};
+use tvl_parser::registry::{builtin_kinds, KindSchema};
 use tvl_parser::{Code, Registry, MAX_GRID_POINTS};
 
 fn reference() -> String {
@@ -57,7 +57,7 @@ fn every_builtin_kind_and_parameter_is_documented() {
     let doc = reference();
     let registry = Registry::builtin();
     let mut missing = Vec::new();
-    for kind in BUILTIN_KINDS {
+    for kind in builtin_kinds() {
         let schema = registry.get(kind).unwrap_or_else(|| panic!("built-in kind `{kind}` is not registered"));
         params_documented(&doc, &format!("### `{kind}`"), schema, &mut missing);
     }

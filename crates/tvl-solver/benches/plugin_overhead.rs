@@ -28,10 +28,11 @@ use std::process::Command;
 use std::sync::Arc;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use tvl_parser::ir::{ComponentKind as IrKind, External, ExternalStiffness, Model, RawStiffness, Stiffness};
+use tvl_parser::ir::{ComponentKind as IrKind, External, ExternalStiffness, Model, RawStiffness};
 use tvl_parser::{Plugins, Registry};
 use tvl_plugin::host::{self, KindInfo};
 use tvl_plugin::{Complex, ComponentKind, Dimension, DynamicStiffness, KindError, Param};
+use tvl_solver::kinds::spring::{Spring, Stiffness};
 use tvl_solver::{solve_model_with, ExternalElement, SolveOptions};
 
 /// Springs in the chain.
@@ -167,8 +168,8 @@ fn plugin_model(builtin: &Model, kind: &KindInfo) -> Model {
     let kind: Arc<dyn ExternalStiffness> = Arc::new(HostKind(kind.clone()));
     let mut model = builtin.clone();
     for c in &mut model.tracks[0].components {
-        if let IrKind::Spring { stiffness: Stiffness::Total(k), damping } = c.kind {
-            c.kind = IrKind::External(External { kind: Arc::clone(&kind), values: vec![k, damping], thickness: None });
+        if let Some(&Spring { stiffness: Stiffness::Total(k), damping }) = c.kind.get::<Spring>() {
+            c.kind = IrKind::new(External { kind: Arc::clone(&kind), values: vec![k, damping], thickness: None });
         }
     }
     model

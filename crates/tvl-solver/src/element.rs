@@ -11,8 +11,12 @@
 //!
 //! joining its top node (1) and its bottom node (2). A `mass` is not an element:
 //! it adds −mω² to the diagonal of its node. The kernels here are the only place
-//! each formula is written; the solver's per-frequency loop calls the same
-//! functions.
+//! each formula is written; the scalar path and the block sweep call the same
+//! functions. Every kind reaches them in one way: its module in
+//! [`crate::kinds`] stamps [`Element`]s (and node masses, and the floor) into
+//! the plan's [`Stamps`](crate::plan::Stamps), and both paths read only what
+//! was stamped. A kind whose stiffness is any function of ω stamps an
+//! [`Element::Function`].
 
 use std::fmt;
 use std::sync::Arc;
@@ -250,6 +254,17 @@ pub fn frustum_stiffness(rod: &Rod, f: &Frustum, omega: f64) -> DynamicStiffness
     [[p * f.top_area + f.top_term, k12], [k12, p * f.bottom_area - f.bottom_term]]
 }
 
+/// A stiffness computed per frequency by a function: a plugin kind, a
+/// measured table. Used by the scalar path, the streamed solve and the block
+/// sweep alike (one call per frequency).
+pub trait FrequencyFunction: Send + Sync + fmt::Debug {
+    /// The 2×2 dynamic stiffness at angular frequency ω, checked (finite,
+    /// symmetric).
+    fn stiffness(&self, omega: f64) -> Result<DynamicStiffness, ElementError>;
+    /// (plugin, kind) for the error of a failed call.
+    fn origin(&self) -> (String, String);
+}
+
 /// A component of a plugin kind, with what it is called with.
 #[derive(Clone)]
 pub struct ExternalElement {
@@ -276,6 +291,15 @@ impl fmt::Debug for ExternalElement {
 
 /// Relative asymmetry |K12 − K21| / max|K| above which a plugin result is rejected.
 pub const PLUGIN_SYMMETRY_TOLERANCE: f64 = 1e-9;
+
+impl FrequencyFunction for ExternalElement {
+    fn stiffness(&self, omega: f64) -> Result<DynamicStiffness, ElementError> {
+        ExternalElement::stiffness(self, omega)
+    }
+    fn origin(&self) -> (String, String) {
+        (self.kind.plugin_name().to_string(), self.kind.kind_name().to_string())
+    }
+}
 
 impl ExternalElement {
     /// Calls the plugin and checks its result: an error, a non-finite entry or an
@@ -341,8 +365,8 @@ pub enum Element {
     /// One slice of a `layer` under a `spread shape=cone`: the exact frustum of
     /// the 1-D wave equation in a cone (see [`frustum_stiffness`]).
     Frustum { rod: Rod, frustum: Frustum },
-    /// A plugin kind.
-    External(ExternalElement),
+    /// A stiffness computed per frequency by a function (a plugin kind, a table).
+    Function(Arc<dyn FrequencyFunction>),
 }
 
 impl Element {
@@ -361,19 +385,19 @@ impl Element {
                 [[k11, k12], [k12, k11]]
             }
             Element::Frustum { rod, frustum } => frustum_stiffness(rod, frustum, omega),
-            Element::External(e) => return e.stiffness(omega),
+            Element::Function(f) => return f.stiffness(omega),
         })
     }
 
     /// Whether the element dissipates (a non-zero loss factor), so that its
-    /// stiffness is finite at every real frequency. A plugin kind says nothing
-    /// of its damping: false.
+    /// stiffness is finite at every real frequency. A function element says
+    /// nothing of its damping: false.
     pub fn is_damped(&self) -> bool {
         match self {
             Element::Spring { k } | Element::MassSpring { k, .. } => k.im != 0.0,
             Element::Mat { ki, .. } => ki.im != 0.0,
             Element::Layer { rod, .. } | Element::Frustum { rod, .. } => rod.e_over_h.im != 0.0,
-            Element::External(_) => false,
+            Element::Function(_) => false,
         }
     }
 

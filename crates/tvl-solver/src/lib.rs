@@ -17,6 +17,7 @@ pub mod bands;
 pub mod cone;
 pub mod element;
 pub mod error;
+pub mod kinds;
 pub mod levels;
 pub mod plan;
 pub mod solution;
@@ -29,9 +30,9 @@ pub mod tridiagonal;
 pub use num_complex::Complex64;
 
 pub use bands::{BandLayout, FORCE_REFERENCE, VELOCITY_REFERENCE};
-pub use element::{DynamicStiffness, Element, ElementError, ExternalElement, Rod};
+pub use element::{DynamicStiffness, Element, ElementError, ExternalElement, FrequencyFunction, Rod};
 pub use error::SolveError;
-pub use plan::{Assembled, Floor, FrequencyResult, PlacedElement, Plan, Work};
+pub use plan::{Assembled, Coupling, Floor, FloorSpec, FrequencyResult, PlacedElement, Plan, Stamps, Work};
 pub use solution::{
     applied_load, compare, insertion_loss_db, solve_model, solve_model_floor, solve_model_with, solve_track,
     solve_track_floor, solve_track_with, ComparisonBands, ComparisonSolution, FloorSpectra, ModelSolution,

@@ -4,11 +4,13 @@
 //! (the paper's eqs. 5–7) without allocating.
 
 use num_complex::Complex64;
-use tvl_ir::{ComponentKind, Coupling, MatMass, SourceId, SpreadShape, Stiffness, Track};
+use tvl_ir::{SourceId, Track};
 
 use crate::cone::ConeFloor;
-use crate::element::{damped, mat_stiffness, DynamicStiffness, Element, ExternalElement, Frustum, Rod};
+use crate::element::{mat_stiffness, DynamicStiffness, Element, Frustum, Rod};
 use crate::error::SolveError;
+use crate::kinds;
+pub use crate::kinds::rock::Coupling;
 use crate::spreading::Geometry;
 use crate::tridiagonal::{self, LuWork};
 
@@ -43,6 +45,126 @@ pub(crate) struct MatLink {
     pub(crate) top: usize,
     pub(crate) ki: Complex64,
     pub(crate) mass: f64,
+}
+
+/// The floor that ends a chain, as its kind stamps it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FloorSpec {
+    pub source: SourceId,
+    /// ρ_t, kg/m³.
+    pub rho: f64,
+    /// C_t, m/s.
+    pub cp: f64,
+    pub coupling: Coupling,
+}
+
+/// What the components of a track put into its plan, as they stamp
+/// themselves ([`crate::kinds::Kind::stamp`]): the one interface through
+/// which every kind reaches both the scalar path and the block sweep. Each
+/// element shape goes where both paths read it: polynomial elements (springs,
+/// mass–springs) into the folded arrays, mats and layer slices into their
+/// groups, function elements into the per-frequency calls.
+#[derive(Debug)]
+pub struct Stamps {
+    n: usize,
+    /// The component being stamped.
+    pub(crate) component: usize,
+    pub(crate) source: SourceId,
+    pub(crate) elements: Vec<PlacedElement>,
+    pub(crate) node_mass: Vec<f64>,
+    pub(crate) layers: Vec<LayerGroup>,
+    pub(crate) mats: Vec<MatLink>,
+    pub(crate) functions: Vec<usize>,
+    /// Frequency-independent terms on the diagonal (a frustum's ±E*π r tanθ).
+    pub(crate) terms: Vec<(usize, Complex64)>,
+    pub(crate) floor: Option<FloorSpec>,
+}
+
+impl Stamps {
+    fn new(n: usize) -> Stamps {
+        Stamps {
+            n,
+            component: 0,
+            source: SourceId(0),
+            elements: Vec::new(),
+            node_mass: vec![0.0; n],
+            layers: Vec::new(),
+            mats: Vec::new(),
+            functions: Vec::new(),
+            terms: Vec::new(),
+            floor: None,
+        }
+    }
+
+    /// Number of nodes of the track.
+    pub fn nodes(&self) -> usize {
+        self.n
+    }
+
+    /// A lumped mass on `node`: −mω² on its diagonal.
+    pub fn mass(&mut self, node: usize, mass: f64) {
+        self.node_mass[node] += mass;
+    }
+
+    fn place(&mut self, top: usize, element: Element) {
+        self.elements.push(PlacedElement { top, element, component: self.component, source: self.source });
+    }
+
+    /// A two-node element joining `top` and `top + 1`. Layer slices go
+    /// through [`Stamps::rod_slices`] or [`Stamps::frustum_slices`], which
+    /// share one stiffness per frequency among a layer's slices.
+    pub fn element(&mut self, top: usize, element: Element) {
+        match &element {
+            Element::Mat { ki, mass } => self.mats.push(MatLink { top, ki: *ki, mass: *mass }),
+            Element::Function(_) => self.functions.push(self.elements.len()),
+            Element::Layer { rod, area } => {
+                return self.rod_slices(top, *rod, vec![*area]);
+            }
+            Element::Frustum { rod, frustum } => return self.frustum_slices(top, *rod, vec![*frustum]),
+            Element::Spring { .. } | Element::MassSpring { .. } => {}
+        }
+        self.place(top, element);
+    }
+
+    /// Equal slices of one rod from node `top` down, one area each (at the
+    /// slice's mid-depth).
+    pub fn rod_slices(&mut self, top: usize, rod: Rod, slice_area: Vec<f64>) {
+        let mut node_area = vec![0.0; slice_area.len() + 1];
+        for (i, &a) in slice_area.iter().enumerate() {
+            node_area[i] += a;
+            node_area[i + 1] += a;
+            self.place(top + i, Element::Layer { rod, area: a });
+        }
+        self.layers.push(LayerGroup { top, rod, slice_area, node_area });
+    }
+
+    /// Equal slices of one rod in a cone, as exact frustums: the group's
+    /// areas are the areas at the nodes, its off-diagonal area √(A₁A₂), and
+    /// the static terms ±E*π r tanθ cancel at inner nodes, leaving one at the
+    /// top and one at the bottom.
+    pub fn frustum_slices(&mut self, top: usize, rod: Rod, frusta: Vec<Frustum>) {
+        let ns = frusta.len();
+        let mut slice_area = Vec::with_capacity(ns);
+        let mut node_area = vec![0.0; ns + 1];
+        for (i, frustum) in frusta.into_iter().enumerate() {
+            slice_area.push(frustum.mean_area);
+            node_area[i] += frustum.top_area;
+            node_area[i + 1] += frustum.bottom_area;
+            if i == 0 {
+                self.terms.push((top, frustum.top_term));
+            }
+            if i + 1 == ns {
+                self.terms.push((top + ns, -frustum.bottom_term));
+            }
+            self.place(top + i, Element::Frustum { rod, frustum });
+        }
+        self.layers.push(LayerGroup { top, rod, slice_area, node_area });
+    }
+
+    /// The floor that ends the chain.
+    pub fn floor(&mut self, floor: FloorSpec) {
+        self.floor = Some(floor);
+    }
 }
 
 /// The floor quantities at one frequency.
@@ -109,8 +231,9 @@ pub struct Plan {
     pub(crate) off0: Vec<Complex64>,
     pub(crate) layers: Vec<LayerGroup>,
     pub(crate) mats: Vec<MatLink>,
-    /// Indices into `elements` of the plugin elements.
-    pub(crate) externals: Vec<usize>,
+    /// Indices into `elements` of the function elements (stiffness computed
+    /// per frequency by a function: plugin kinds, tables).
+    pub(crate) functions: Vec<usize>,
     /// The floor of `coupling=cone`.
     pub(crate) cone: Option<ConeFloor>,
     /// A load carried down the elimination that is this small (10^−280 of the
@@ -122,127 +245,19 @@ pub struct Plan {
 
 impl Plan {
     /// Prepares a checked track: geometry, element constants, folded arrays.
+    /// Every component stamps itself through its kind ([`crate::kinds`]).
     pub fn new(track: &Track) -> Result<Plan, SolveError> {
         let geometry = Geometry::of(track)?;
         let n = track.nodes.len();
         let name = || track.name.clone();
-        let needs_spread = |source| SolveError::NeedsSpread { track: name(), component: source };
-        let mut elements = Vec::new();
-        let mut node_mass = vec![0.0; n];
-        let mut layers = Vec::new();
-        let mut mats = Vec::new();
-        let mut externals = Vec::new();
-        let mut frustum_terms: Vec<(usize, Complex64)> = Vec::new();
-        let mut rock = None;
+        let mut s = Stamps::new(n);
         for (ci, c) in track.components.iter().enumerate() {
-            let top_depth = geometry.component_depth[ci];
-            let area_at = |z: Option<f64>| z.and_then(|z| geometry.area_at(z));
-            let place = |element| PlacedElement { top: c.node, element, component: ci, source: c.source };
-            match &c.kind {
-                ComponentKind::Mass { mass } => node_mass[c.node] += mass,
-                ComponentKind::Spring { stiffness, damping } => {
-                    let k = match *stiffness {
-                        Stiffness::Total(k) => k,
-                        Stiffness::PerArea(s) => s * area_at(top_depth).ok_or_else(|| needs_spread(c.source))?,
-                    };
-                    elements.push(place(Element::Spring { k: damped(k, *damping) }));
-                }
-                ComponentKind::MassSpring { mass, k, damping } => {
-                    elements.push(place(Element::MassSpring { k: damped(*k, *damping), mass: *mass }));
-                }
-                ComponentKind::Mat { thickness, stiffness, mass, damping } => {
-                    let mid_area = area_at(top_depth.map(|z| z + 0.5 * thickness));
-                    let k_static = match *stiffness {
-                        Stiffness::Total(k) => k,
-                        Stiffness::PerArea(s) => s * mid_area.ok_or_else(|| needs_spread(c.source))?,
-                    };
-                    let m = match *mass {
-                        MatMass::Total(m) => m,
-                        MatMass::Density(rho) => rho * thickness * mid_area.ok_or_else(|| needs_spread(c.source))?,
-                    };
-                    let ki = 2.0 * damped(k_static, *damping);
-                    mats.push(MatLink { top: c.node, ki, mass: m });
-                    elements.push(place(Element::Mat { ki, mass: m }));
-                }
-                ComponentKind::Layer { thickness, rho, e, damping, sublayers, slice_e } => {
-                    let z_layer = top_depth.ok_or_else(|| needs_spread(c.source))?;
-                    let n_all = (*sublayers).max(1) as usize;
-                    let h = thickness / n_all as f64;
-                    // One group of equal slices of one material; with a profile
-                    // (`slice_e`), one group per slice, each with its own E.
-                    let groups: Vec<(usize, usize, f64)> = match slice_e {
-                        Some(es) if es.len() == n_all => (0..n_all).map(|i| (i, 1, es[i])).collect(),
-                        _ => vec![(0, n_all, *e)],
-                    };
-                    for (first, ns, e) in groups {
-                        let z0 = z_layer + first as f64 * h;
-                        let top = c.node + first;
-                        let rod = Rod::new(h, *rho, e, *damping);
-                        if let Some(sp) = track.spread.filter(|s| s.shape == SpreadShape::Cone) {
-                            // Exact frustums: the group's areas are the areas at the
-                            // nodes, its off-diagonal area √(A₁A₂), and the static
-                            // terms ±E*π r tanθ cancel at inner nodes, leaving one at
-                            // the top and one at the bottom (folded into diag0 below).
-                            let (tan, e_star) = (sp.angle.tan(), damped(e, *damping));
-                            let mut slice_area = Vec::with_capacity(ns);
-                            let mut node_area = vec![0.0; ns + 1];
-                            for i in 0..ns {
-                                let r1 = sp.radius_at(z0 + i as f64 * h);
-                                let r2 = sp.radius_at(z0 + (i + 1) as f64 * h);
-                                let frustum = Frustum::new(r1, r2, tan, e_star);
-                                slice_area.push(frustum.mean_area);
-                                node_area[i] += frustum.top_area;
-                                node_area[i + 1] += frustum.bottom_area;
-                                if i == 0 {
-                                    frustum_terms.push((top, frustum.top_term));
-                                }
-                                if i + 1 == ns {
-                                    frustum_terms.push((top + ns, -frustum.bottom_term));
-                                }
-                                elements.push(PlacedElement {
-                                    top: top + i,
-                                    element: Element::Frustum { rod, frustum },
-                                    component: ci,
-                                    source: c.source,
-                                });
-                            }
-                            layers.push(LayerGroup { top, rod, slice_area, node_area });
-                            continue;
-                        }
-                        let mut slice_area = Vec::with_capacity(ns);
-                        for i in 0..ns {
-                            let a = area_at(Some(z0 + (i as f64 + 0.5) * h)).ok_or_else(|| needs_spread(c.source))?;
-                            slice_area.push(a);
-                            elements.push(PlacedElement {
-                                top: top + i,
-                                element: Element::Layer { rod, area: a },
-                                component: ci,
-                                source: c.source,
-                            });
-                        }
-                        let mut node_area = vec![0.0; ns + 1];
-                        for (i, a) in slice_area.iter().enumerate() {
-                            node_area[i] += a;
-                            node_area[i + 1] += a;
-                        }
-                        layers.push(LayerGroup { top, rod, slice_area, node_area });
-                    }
-                }
-                ComponentKind::Rock { rho, cp, coupling } => rock = Some((c.source, *rho, *cp, *coupling)),
-                ComponentKind::External(x) => {
-                    let depth = top_depth.map(|z| z + 0.5 * x.thickness.unwrap_or(0.0));
-                    let area = area_at(depth).unwrap_or(f64::NAN);
-                    externals.push(elements.len());
-                    elements.push(place(Element::External(ExternalElement {
-                        kind: x.kind.clone(),
-                        values: x.values.clone(),
-                        area,
-                        depth: depth.unwrap_or(f64::NAN),
-                    })));
-                }
-            }
+            s.component = ci;
+            s.source = c.source;
+            kinds::stamp(track, ci, &geometry, &mut s)?;
         }
-        let Some((rock, rho_t, cp_t, coupling)) = rock else {
+        let Stamps { elements, node_mass, layers, mats, functions, terms, floor, .. } = s;
+        let Some(FloorSpec { source: rock, rho: rho_t, cp: cp_t, coupling }) = floor else {
             return Err(SolveError::InvalidModel {
                 track: name(),
                 message: "the chain does not end with a rock".into(),
@@ -280,7 +295,7 @@ impl Plan {
                 diag2[e.top + 1] += m2[1];
             }
         }
-        for &(node, term) in &frustum_terms {
+        for &(node, term) in &terms {
             diag0[node] += term;
         }
         let cone = match coupling {
@@ -307,7 +322,7 @@ impl Plan {
             off0,
             layers,
             mats,
-            externals,
+            functions,
             cone,
             negligible_load,
         })
@@ -515,16 +530,19 @@ impl Plan {
             diag[m.top + 1] += k11;
             off[m.top] = k12;
         }
-        for &i in &self.externals {
+        for &i in &self.functions {
             let e = &self.elements[i];
-            let Element::External(x) = &e.element else { unreachable!("externals index plugin elements") };
-            let k = x.stiffness(omega).map_err(|err| SolveError::Plugin {
-                track: self.track.clone(),
-                plugin: x.kind.plugin_name().to_string(),
-                kind: x.kind.kind_name().to_string(),
-                component: e.source,
-                frequency_hz: hz,
-                message: err.to_string(),
+            let Element::Function(f) = &e.element else { unreachable!("functions index function elements") };
+            let k = f.stiffness(omega).map_err(|err| {
+                let (plugin, kind) = f.origin();
+                SolveError::Plugin {
+                    track: self.track.clone(),
+                    plugin,
+                    kind,
+                    component: e.source,
+                    frequency_hz: hz,
+                    message: err.to_string(),
+                }
             })?;
             stamp(diag, off, e.top, &k);
         }
@@ -575,7 +593,7 @@ impl Plan {
         let w2 = omega * omega;
         // The scale of each part: its largest stiffness entry, a node mass's mω².
         let elements = self.elements.iter().filter_map(|e| {
-            if matches!(e.element, Element::External(_)) {
+            if matches!(e.element, Element::Function(_)) {
                 return None;
             }
             let k = e.element.stiffness(omega).ok()?;

@@ -1,7 +1,9 @@
 //! Load spreading (the paper's §2.1): the depth of every node below the `spread`
 //! statement, the area there, and the footprint on the rock.
 
-use tvl_ir::{ComponentKind, Spread, Track};
+use tvl_ir::{Spread, Track};
+
+use crate::kinds::{rock::Rock, KindExt};
 
 use crate::error::SolveError;
 
@@ -23,8 +25,8 @@ pub struct Geometry {
 impl Geometry {
     /// Walks the chain from the top: depth 0 is the node current at
     /// `spread.before_component`, and depth grows with the thickness of each
-    /// layer, mat and plugin component with a thickness below it. A layer with
-    /// `sublayers = n` puts its inner nodes at equal steps.
+    /// component (its kind's [`KindExt::thickness`]). A component that adds
+    /// nodes (a layer with `sublayers = n` adds n) puts them at equal steps.
     pub fn of(track: &Track) -> Result<Geometry, SolveError> {
         let n_nodes = track.nodes.len();
         let invalid = |message: String| SolveError::InvalidModel { track: track.name.clone(), message };
@@ -62,17 +64,14 @@ impl Geometry {
                     node_depth[node] = Some(z0);
                 }
                 let t = c.kind.thickness();
-                match c.kind {
-                    ComponentKind::Layer { sublayers, .. } => {
-                        let n = sublayers as usize;
-                        let h = t / n as f64;
-                        for k in 1..n {
-                            node_depth[node + k] = Some(z0 + k as f64 * h);
-                        }
-                        node_depth[node + n] = Some(z0 + t);
+                // The added nodes at equal steps of the thickness, the last
+                // at its bottom.
+                if added > 0 {
+                    let h = t / added as f64;
+                    for k in 1..added {
+                        node_depth[node + k] = Some(z0 + k as f64 * h);
                     }
-                    _ if added == 1 => node_depth[node + 1] = Some(z0 + t),
-                    _ => {}
+                    node_depth[node + added] = Some(z0 + t);
                 }
                 z = Some(z0 + t);
             }
@@ -81,7 +80,7 @@ impl Geometry {
         if node + 1 != n_nodes {
             return Err(invalid(format!("the chain has {} nodes but the track lists {n_nodes}", node + 1)));
         }
-        if !matches!(track.components.last().map(|c| &c.kind), Some(ComponentKind::Rock { .. })) {
+        if !track.components.last().is_some_and(|c| c.kind.is::<Rock>()) {
             return Err(invalid("the chain does not end with a rock".into()));
         }
         let node_area = node_depth.iter().map(|d| d.and_then(|d| track.spread.map(|s| s.area_at(d)))).collect();

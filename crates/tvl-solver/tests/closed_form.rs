@@ -69,11 +69,11 @@ struct ComponentKindMat;
 
 impl ComponentKindMat {
     fn massless(thickness: f64, s: f64, xi: f64) -> tvl_parser::ir::ComponentKind {
-        tvl_parser::ir::ComponentKind::Mat {
+        tvl_parser::ir::ComponentKind::new(tvl_solver::kinds::mat::Mat {
             thickness,
-            stiffness: tvl_parser::ir::Stiffness::PerArea(s),
-            mass: tvl_parser::ir::MatMass::Total(0.0),
+            stiffness: tvl_solver::kinds::spring::Stiffness::PerArea(s),
+            mass: tvl_solver::kinds::mat::MatMass::Total(0.0),
             damping: xi,
-        }
+        })
     }
 }

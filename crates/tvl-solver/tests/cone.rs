@@ -7,9 +7,10 @@ use std::f64::consts::{PI, TAU};
 
 use common::*;
 use num_complex::Complex64;
-use tvl_parser::ir::{ComponentKind, Coupling, Track};
+use tvl_parser::ir::{ComponentKind, Track};
 use tvl_solver::cone::ConeFloor;
 use tvl_solver::element::{damped, frustum_stiffness, Frustum};
+use tvl_solver::kinds::rock::{Coupling, Rock};
 use tvl_solver::{DynamicStiffness, Plan, Rod};
 
 fn sci(x: &[f64]) -> String {
@@ -146,7 +147,7 @@ fn the_frustum_is_symmetric_and_passive() {
 fn cone_track(sublayers: u32, theta_deg: f64, load_at: &str, coupling: Option<Coupling>) -> Track {
     let rock_kind = match coupling {
         None => rock(2700.0, 5000.0),
-        Some(c) => ComponentKind::Rock { rho: 2700.0, cp: 5000.0, coupling: c },
+        Some(c) => ComponentKind::new(Rock { rho: 2700.0, cp: 5000.0, coupling: c }),
     };
     TrackBuilder::new("cone")
         .add("wheel", mass(600.0))
@@ -278,7 +279,7 @@ fn cone_floor_track(coupling: Coupling) -> Track {
         .spread(26.6, 2.6, 0.3)
         .add("ballast", layer_n(0.35, 1800.0, 150e6, 0.05, 2))
         .add("mat", mat(0.02, 20e6, 1000.0, 0.1))
-        .add("floor", ComponentKind::Rock { rho: 2300.0, cp: 1200.0, coupling })
+        .add("floor", ComponentKind::new(Rock { rho: 2300.0, cp: 1200.0, coupling }))
         .load("sleeper", 1000.0)
         .build()
 }

@@ -219,7 +219,7 @@ fn mock(fault: Fault) -> Arc<MockSpring> {
 }
 
 fn external(kind: Arc<MockSpring>, k: f64, thickness: Option<f64>) -> ComponentKind {
-    ComponentKind::External(External { kind, values: vec![k], thickness })
+    ComponentKind::new(External { kind, values: vec![k], thickness })
 }
 
 fn plugin_track(kind: Arc<MockSpring>, above_spread: bool, thickness: Option<f64>) -> tvl_parser::ir::Track {

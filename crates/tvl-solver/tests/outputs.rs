@@ -5,8 +5,9 @@ mod common;
 
 use common::*;
 use num_complex::Complex64;
-use tvl_parser::ir::{Bands, Comparison, ComponentKind, Coupling, Grid, Model, SourceId, Track};
+use tvl_parser::ir::{Bands, Comparison, ComponentKind, Grid, Model, SourceId, Track};
 use tvl_solver::bands::BandLayout;
+use tvl_solver::kinds::rock::{Coupling, Rock};
 use tvl_solver::{solve_model, solve_track, solve_track_with, Plan, SolveError, SolveOptions};
 
 fn close(a: f64, b: f64, tol: f64) -> bool {
@@ -80,7 +81,7 @@ fn depths_areas_and_footprint() {
 fn floor_relations() {
     for coupling in [Coupling::Rigid, Coupling::Dashpot, Coupling::Cone { nu: 0.25 }] {
         let mut track = table1(true);
-        track.components.last_mut().unwrap().kind = ComponentKind::Rock { rho: 2700.0, cp: 5000.0, coupling };
+        track.components.last_mut().unwrap().kind = ComponentKind::new(Rock { rho: 2700.0, cp: 5000.0, coupling });
         let plan = Plan::new(&track).unwrap();
         let z = 2700.0 * 5000.0 * plan.footprint();
         assert!(close(plan.rock_impedance(), z, 1e-15));
@@ -151,7 +152,7 @@ fn loads_on_the_rock_node() {
 
     for coupling in [Coupling::Rigid, Coupling::Dashpot] {
         let mut b = TrackBuilder::new("bare").spread(0.0, 2.0, 1.0);
-        b = b.add("floor", ComponentKind::Rock { rho: 2700.0, cp: 5000.0, coupling }).load("floor", 100.0);
+        b = b.add("floor", ComponentKind::new(Rock { rho: 2700.0, cp: 5000.0, coupling })).load("floor", 100.0);
         let t = b.build();
         let (u, floor) = solve_hz(&t, 50.0);
         assert!(rel(floor.force, Complex64::new(100.0, 0.0)) < 1e-15, "{coupling:?}");
@@ -175,7 +176,7 @@ fn sweep_matches_scalar_and_threads_do_not_matter() {
         for mut track in [table2_alt3(), table1(true), {
             let mut t = table1(false);
             t.components.last_mut().unwrap().kind =
-                ComponentKind::Rock { rho: 2700.0, cp: 5000.0, coupling: Coupling::Dashpot };
+                ComponentKind::new(Rock { rho: 2700.0, cp: 5000.0, coupling: Coupling::Dashpot });
             t
         }] {
             track.grid = grid;

@@ -120,7 +120,7 @@ fn limits_of_eq_7() {
     let t = &m.tracks[0];
     let plan = Plan::new(t).unwrap();
     let mut work = plan.work();
-    let (_, rho, cp, _) = t.rock();
+    let &tvl_solver::kinds::rock::Rock { rho, cp, .. } = tvl_solver::kinds::rock::of(t).unwrap();
     let flat = 1.0 / (rho * cp * plan.footprint());
     let per_newton = |f: f64, work: &mut tvl_solver::Work| {
         plan.floor_at(std::f64::consts::TAU * f, work).unwrap().velocity.norm() / 1000.0

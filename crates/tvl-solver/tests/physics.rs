@@ -5,7 +5,8 @@ mod common;
 use common::*;
 use num_complex::Complex64;
 use proptest::prelude::*;
-use tvl_parser::ir::{ComponentKind, Coupling, Grid, Track};
+use tvl_parser::ir::{ComponentKind, Grid, Track};
+use tvl_solver::kinds::rock::{Coupling, Rock};
 use tvl_solver::{solve_track, Plan, SolveError};
 
 /// A random damped chain (every element has ξ > 0), rigid or dashpot floor.
@@ -30,12 +31,7 @@ fn damped_chain() -> impl Strategy<Value = Track> {
 
 /// The nodes a load can act on: the top node of each component.
 fn loadable(track: &Track) -> Vec<(String, usize)> {
-    track
-        .components
-        .iter()
-        .filter(|c| !matches!(c.kind, ComponentKind::Rock { .. }))
-        .map(|c| (c.name.clone(), c.node))
-        .collect()
+    track.components.iter().filter(|c| !c.kind.is::<Rock>()).map(|c| (c.name.clone(), c.node)).collect()
 }
 
 proptest! {
@@ -117,7 +113,7 @@ fn dashpot_tends_to_rigid_as_rock_impedance_grows() {
         let (mut d, mut r) = (rigid.clone(), rigid.clone());
         for (t, coupling) in [(&mut d, Coupling::Dashpot), (&mut r, Coupling::Rigid)] {
             let last = t.components.last_mut().unwrap();
-            last.kind = ComponentKind::Rock { rho: 2700.0 * scale, cp: 5000.0, coupling };
+            last.kind = ComponentKind::new(Rock { rho: 2700.0 * scale, cp: 5000.0, coupling });
         }
         let (fd, fr) = (floor(&d), floor(&r));
         let diff = fd
@@ -204,12 +200,12 @@ fn undamped_mat_at_its_internal_resonance_names_the_mat() {
         .add("sleeper", mass_spring(300.0, 5e8, 0.1))
         .add(
             "mat",
-            ComponentKind::Mat {
+            ComponentKind::new(tvl_solver::kinds::mat::Mat {
                 thickness: 0.05,
-                stiffness: tvl_parser::ir::Stiffness::Total(1048576.0),
-                mass: tvl_parser::ir::MatMass::Total(4.0),
+                stiffness: tvl_solver::kinds::spring::Stiffness::Total(1048576.0),
+                mass: tvl_solver::kinds::mat::MatMass::Total(4.0),
                 damping: 0.0,
-            },
+            }),
         )
         .add("floor", rock(2700.0, 5000.0))
         .load("sleeper", 1.0)

@@ -3,7 +3,7 @@
 //! computation, `sublayers=auto` against its criterion and its convergence, and
 //! a constant profile giving exactly the plain layer.
 
-use tvl_parser::ir::{ComponentKind, Model};
+use tvl_parser::ir::Model;
 use tvl_parser::{check, Plugins, Registry};
 use tvl_solver::solve_model;
 
@@ -32,7 +32,9 @@ track t {{
 /// (sublayers, slice E or the plain E for each slice) of component `name`.
 fn slices(m: &Model, name: &str) -> (u32, Vec<f64>) {
     let c = m.tracks[0].components.iter().find(|c| c.name == name).unwrap();
-    let ComponentKind::Layer { sublayers, e, slice_e, .. } = &c.kind else { panic!("not a layer") };
+    let Some(tvl_solver::kinds::layer::Layer { sublayers, e, slice_e, .. }) = c.kind.get() else {
+        panic!("not a layer")
+    };
     (*sublayers, slice_e.clone().unwrap_or_else(|| vec![*e; *sublayers as usize]))
 }
 

@@ -8,7 +8,8 @@ use common::*;
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 use num_complex::Complex64;
-use tvl_parser::ir::{Coupling, Track};
+use tvl_parser::ir::Track;
+use tvl_solver::Coupling;
 use tvl_solver::{tridiagonal, Plan};
 
 /// xorshift64*: a small deterministic generator for the random chains.
@@ -72,7 +73,7 @@ fn random_chain(rng: &mut Rng) -> (Track, f64) {
                 mass((k1 + k2) / w2)
             }
         };
-        let is_mass = matches!(kind, tvl_parser::ir::ComponentKind::Mass { .. });
+        let is_mass = kind.is::<tvl_solver::kinds::mass::Mass>();
         b = b.add(&name, kind);
         if is_mass {
             // A spring below, so that the mass's node is not the rock's.

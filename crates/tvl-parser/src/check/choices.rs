@@ -8,6 +8,7 @@ use crate::diagnostic::{Code, Diagnostic, Span};
 use crate::ir;
 use crate::registry::{cost_schema, KindSchema, ParamSchema, ParamType, Registry};
 use crate::syntax::{Ident, Item, Opt, Stmt, StmtKind, TrackBlock, Value};
+use tvl_solver::kinds::KindExt;
 
 /// Lower every `cost` statement of the track blocks (names checked when every
 /// track lowered).

@@ -12,10 +12,12 @@
 
 use super::{format_value, Cx};
 use crate::diagnostic::{Code, Diagnostic, Span};
-use crate::ir::{self, ComponentKind, SpreadShape};
+use crate::ir::{self, SpreadShape};
 use crate::registry::{unit_factor, ParamSchema, Typical};
 use crate::syntax::{Item, StmtKind, SyntaxTree, Value};
 use crate::units::Dimension;
+use tvl_solver::kinds::mass_spring::MassSpring;
+use tvl_solver::kinds::KindExt;
 
 /// The deepest plausible chain from the top node to the rock, metres: a track
 /// bed with its fills is a few metres; 20 m is a building's height of ballast.
@@ -303,8 +305,8 @@ fn wagon_on_axle(track: &ir::Track, block: &crate::syntax::TrackBlock, cx: &Cx, 
     let [upper, lower, ..] = track.components.as_slice() else {
         return;
     };
-    let (ComponentKind::MassSpring { mass: m1, k, .. }, ComponentKind::MassSpring { mass: m2, .. }) =
-        (&upper.kind, &lower.kind)
+    let (Some(MassSpring { mass: m1, k, .. }), Some(MassSpring { mass: m2, .. })) =
+        (upper.kind.get::<MassSpring>(), lower.kind.get::<MassSpring>())
     else {
         return;
     };

@@ -14,6 +14,8 @@ use crate::ir::{self, ComponentKind};
 use crate::registry::{Bound, KindSchema, NeedsSpread, Origin, ParamSchema, ParamType};
 use crate::syntax::{Opt, Quantity, Value};
 use crate::units::Dimension;
+use tvl_solver::kinds::layer::Layer;
+use tvl_solver::kinds::KindExt;
 
 /// Gravity for the self-weight, m/s².
 pub const G: f64 = 9.81;
@@ -397,9 +399,8 @@ pub fn resolve(components: &mut [(ir::Component, Span, Span)], spread: Option<&i
         }
         let t = c.kind.thickness();
         let pending = cx.profile_layers.iter().find(|(src, _)| *src == c.source).map(|(_, p)| p.clone());
-        if let (Some(p), Some(z0), ComponentKind::Layer { thickness, rho, e, sublayers, slice_e, .. }) =
-            (pending, z, &mut c.kind)
-        {
+        if let (Some(p), Some(z0), Some(mut layer)) = (pending, z, c.kind.get::<Layer>().cloned()) {
+            let Layer { thickness, rho, e, sublayers, slice_e, .. } = &mut layer;
             let Some(profile) = cx.profiles[&p.profile].0.clone() else {
                 continue;
             };
@@ -451,8 +452,9 @@ pub fn resolve(components: &mut [(ir::Component, Span, Span)], spread: Option<&i
                 *e = es.iter().sum::<f64>() / es.len() as f64;
                 *slice_e = Some(es);
             }
+            c.kind = ComponentKind::new(layer);
         }
-        if let ComponentKind::Layer { thickness, rho, .. } = &c.kind {
+        if let Some(Layer { thickness, rho, .. }) = c.kind.get::<Layer>() {
             sigma += rho * G * thickness;
         }
         z = z.map(|z| z + t);

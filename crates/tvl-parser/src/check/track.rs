@@ -10,11 +10,13 @@ use super::kind::build_kind;
 use super::sweeps::lower_sweeps;
 use super::{budget, eval_quantity, list, lower_bands, lower_grid, profile, set_once, validate, Cx, Values};
 use crate::diagnostic::{Code, Diagnostic, Span};
-use crate::ir::{self, Bands, ComponentKind, Coupling, Grid};
+use crate::ir::{self, Bands, Grid};
 use crate::registry::{KindSchema, NeedsSpread, ParamType, Registry};
 use crate::suggest::closest;
 use crate::syntax::{self, Ident, Item, Opt, Stmt, StmtKind, TrackBlock};
 use crate::units::Dimension;
+use tvl_solver::kinds::rock::{Coupling, Rock};
+use tvl_solver::kinds::KindExt;
 
 /// Names a node may not take: its CSV columns would be the floor's.
 const FLOOR_COLUMNS: [&str; 2] = ["floor_force", "floor_velocity"];
@@ -437,7 +439,7 @@ impl<'a> Block<'a> {
     /// and in order, so that the nodes loads fall on are the ones the file
     /// describes.
     fn structure(&mut self, cx: &mut Cx) -> Option<bool> {
-        let is_rock = |c: &ir::Component| matches!(c.kind, ComponentKind::Rock { .. });
+        let is_rock = |c: &ir::Component| c.kind.is::<Rock>();
         let n_rock = self.components.iter().filter(|(c, _, _)| is_rock(c)).count();
         let block = self.block;
         if block.body.iter().all(|i| !matches!(i, Item::Stmt(Stmt { kind: StmtKind::Component { .. }, .. }))) {
@@ -538,7 +540,7 @@ impl<'a> Block<'a> {
         let count = self.components.len();
         for (idx, (c, name_span, _)) in self.components.iter_mut().enumerate() {
             c.node = cur;
-            let is_rock = idx + 1 == count && matches!(c.kind, ComponentKind::Rock { .. });
+            let is_rock = idx + 1 == count && c.kind.is::<Rock>();
             if is_rock || nodes[cur].is_none() {
                 nodes[cur] = Some(c.name.clone());
             }
@@ -573,10 +575,7 @@ impl<'a> Block<'a> {
         let load_schema = registry.load_schema();
         let mut loads = Vec::new();
         let components = &self.components;
-        let coupling = components.last().and_then(|(c, _, _)| match c.kind {
-            ComponentKind::Rock { coupling, .. } => Some(coupling),
-            _ => None,
-        });
+        let coupling = components.last().and_then(|(c, _, _)| c.kind.get::<Rock>().map(|r| r.coupling));
         for s in &self.load_stmts {
             let StmtKind::Load { target, amplitude, options } = &s.kind else {
                 continue;
@@ -675,32 +674,14 @@ impl<'a> Block<'a> {
     }
 }
 
-/// The thinnest `layer` tvl accepts, m. Below a micrometre a layer's
-/// stiffness E·A/h is at least about 1e12 times that of the rest of any
-/// track (or beyond 1e308), so that its system can only end singular, or as an
-/// overflow, in 64-bit arithmetic (docs/language.md, `layer`).
-pub(super) const MIN_LAYER_THICKNESS: f64 = 1e-6;
-
 /// Whether a layer thickness `h` (m, written at `at`) can be solved; if not,
 /// says so.
 pub(super) fn layer_thick_enough(h: f64, at: Span, cx: &mut Cx) -> bool {
-    if h >= MIN_LAYER_THICKNESS {
-        return true;
+    match tvl_solver::kinds::layer::too_thin(h) {
+        None => true,
+        Some(r) => {
+            cx.push(super::kind::rejection_diagnostic(Code::Range, r, at));
+            false
+        }
     }
-    cx.push(
-        Diagnostic::new(
-            Code::Range,
-            at,
-            format!(
-                "a layer thinner than 1 µm cannot be solved, found {}",
-                super::format_value(h, Some(Dimension::LENGTH))
-            ),
-        )
-        .with_label("too thin")
-        .with_help(
-            "its stiffness E·A/h would swamp the rest of the track beyond 64-bit precision: write the thickness \
-             with its unit (e.g. `thickness=25mm`), or leave the layer out",
-        ),
-    );
-    false
 }

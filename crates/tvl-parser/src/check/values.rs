@@ -643,8 +643,12 @@ pub(super) fn check_range(p: &ParamSchema, v: f64, value: &Value, cx: &mut Cx) -
     if let Some(c) = &p.caution {
         if c.above.is_some_and(|a| v > a) || c.below.is_some_and(|b| v < b) {
             cx.push(
-                Diagnostic::new(c.code, value.span(), format!("`{}={}`: {}", p.name, format_value(v, dim), c.message))
-                    .with_label("suspicious value"),
+                Diagnostic::new(
+                    crate::registry::caution_code(c.code),
+                    value.span(),
+                    format!("`{}={}`: {}", p.name, format_value(v, dim), c.message),
+                )
+                .with_label("suspicious value"),
             );
             // The caution says what is odd about this value; no second warning.
             return true;

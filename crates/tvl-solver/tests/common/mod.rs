@@ -3,26 +3,33 @@
 #![allow(dead_code)]
 
 use tvl_parser::ir::*;
+use tvl_solver::kinds::layer::Layer;
+use tvl_solver::kinds::mass::Mass;
+use tvl_solver::kinds::mass_spring::MassSpring;
+use tvl_solver::kinds::mat::{Mat, MatMass};
+use tvl_solver::kinds::rock::{Coupling, Rock};
+use tvl_solver::kinds::spring::{Spring, Stiffness};
+use tvl_solver::kinds::KindExt;
 
 pub fn mass(m: f64) -> ComponentKind {
-    ComponentKind::Mass { mass: m }
+    ComponentKind::new(Mass { mass: m })
 }
 
 pub fn spring(k: f64, xi: f64) -> ComponentKind {
-    ComponentKind::Spring { stiffness: Stiffness::Total(k), damping: xi }
+    ComponentKind::new(Spring { stiffness: Stiffness::Total(k), damping: xi })
 }
 
 pub fn spring_s(s: f64, xi: f64) -> ComponentKind {
-    ComponentKind::Spring { stiffness: Stiffness::PerArea(s), damping: xi }
+    ComponentKind::new(Spring { stiffness: Stiffness::PerArea(s), damping: xi })
 }
 
 pub fn mass_spring(m: f64, k: f64, xi: f64) -> ComponentKind {
-    ComponentKind::MassSpring { mass: m, k, damping: xi }
+    ComponentKind::new(MassSpring { mass: m, k, damping: xi })
 }
 
 /// A mat given its bed modulus `s` and density `rho`.
 pub fn mat(thickness: f64, s: f64, rho: f64, xi: f64) -> ComponentKind {
-    ComponentKind::Mat { thickness, stiffness: Stiffness::PerArea(s), mass: MatMass::Density(rho), damping: xi }
+    ComponentKind::new(Mat { thickness, stiffness: Stiffness::PerArea(s), mass: MatMass::Density(rho), damping: xi })
 }
 
 pub fn layer(thickness: f64, rho: f64, e: f64, xi: f64) -> ComponentKind {
@@ -30,15 +37,15 @@ pub fn layer(thickness: f64, rho: f64, e: f64, xi: f64) -> ComponentKind {
 }
 
 pub fn layer_n(thickness: f64, rho: f64, e: f64, xi: f64, sublayers: u32) -> ComponentKind {
-    ComponentKind::Layer { thickness, rho, e, damping: xi, sublayers, slice_e: None }
+    ComponentKind::new(Layer { thickness, rho, e, damping: xi, sublayers, slice_e: None })
 }
 
 pub fn rock(rho: f64, cp: f64) -> ComponentKind {
-    ComponentKind::Rock { rho, cp, coupling: Coupling::Rigid }
+    ComponentKind::new(Rock { rho, cp, coupling: Coupling::Rigid })
 }
 
 pub fn rock_dashpot(rho: f64, cp: f64) -> ComponentKind {
-    ComponentKind::Rock { rho, cp, coupling: Coupling::Dashpot }
+    ComponentKind::new(Rock { rho, cp, coupling: Coupling::Dashpot })
 }
 
 /// Builds a [`Track`] top to bottom, naming nodes as the parser does.
@@ -100,7 +107,7 @@ impl TrackBuilder {
         if self.track.nodes.len() == self.node {
             self.track.nodes.push(name.to_string());
         }
-        if let ComponentKind::Layer { sublayers, .. } = kind {
+        if let Some(&Layer { sublayers, .. }) = kind.get::<Layer>() {
             for i in 1..sublayers {
                 self.track.nodes.push(format!("{name}_{i}"));
             }

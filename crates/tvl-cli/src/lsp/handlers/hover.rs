@@ -3,14 +3,14 @@
 //! name, facts derived from the checked model (depth and area from the spread,
 //! natural frequencies, wave speeds, stiffnesses, the footprint).
 
-use std::f64::consts::PI;
 use std::fmt::Write as _;
 
 use lsp_types::{Hover, HoverContents, HoverParams, MarkupContent, MarkupKind};
 use tvl_parser::check::format_value;
-use tvl_parser::ir::{ComponentKind, Coupling, Grid, MatMass, Stiffness, Track};
+use tvl_parser::ir::{Grid, Track};
 use tvl_parser::registry::{KindSchema, Origin, ParamSchema, ParamType};
 use tvl_parser::units::{self, Dimension};
+use tvl_solver::kinds::{self, KindExt};
 use tvl_solver::Geometry;
 
 use crate::lsp::analysis::{self, LineAt};
@@ -392,166 +392,10 @@ fn facts(s: &mut String, track: &Track, ci: usize, g: Option<&Geometry>) {
             let _ = writeln!(s, "- above the `spread`: no area (a point load path)");
         }
     }
-    match &c.kind {
-        ComponentKind::Mass { mass } => {
-            let _ = writeln!(s, "- mass m = {} kg", sig(*mass));
-        }
-        ComponentKind::Spring { stiffness, .. } => {
-            if let Some(k) = static_stiffness(*stiffness, top.and_then(area)) {
-                let _ = writeln!(s, "- stiffness k = {} MN/m", sig(k / 1e6));
-            }
-        }
-        ComponentKind::MassSpring { mass, k, .. } => {
-            let _ = writeln!(s, "- stiffness k = {} MN/m", sig(k / 1e6));
-            if *mass > 0.0 {
-                let _ = writeln!(s, "- natural frequency f0 = √(k/m)/2π = {} Hz", sig((k / mass).sqrt() / (2.0 * PI)));
-            }
-        }
-        ComponentKind::Mat { thickness, stiffness, mass, .. } => {
-            let a_mid = top.and_then(|z| area(z + thickness / 2.0));
-            let Some(k) = static_stiffness(*stiffness, a_mid) else {
-                return;
-            };
-            match stiffness {
-                Stiffness::PerArea(bed) => {
-                    let _ = writeln!(
-                        s,
-                        "- static stiffness s·A = {} MN/m³ × {} m² = {} MN/m",
-                        sig(bed / 1e6),
-                        sig(a_mid.unwrap_or(f64::NAN)),
-                        sig(k / 1e6)
-                    );
-                }
-                Stiffness::Total(_) => {
-                    let _ = writeln!(s, "- static stiffness k = {} MN/m", sig(k / 1e6));
-                }
-            }
-            if let Some(m) = mat_mass(*mass, *thickness, a_mid) {
-                let _ = writeln!(s, "- mass of the mat {} kg", sig(m));
-            }
-            let above = mass_above(track, ci, k, g);
-            if above > 0.0 {
-                let _ = writeln!(
-                    s,
-                    "- mass–spring resonance on the mass above it ({} kg, down to the first spring softer than the mat): f = √(k/m)/2π = {} Hz",
-                    sig(above),
-                    sig((k / above).sqrt() / (2.0 * PI))
-                );
-            }
-        }
-        ComponentKind::Layer { thickness, rho, e, sublayers, slice_e, .. } => {
-            if let Some(es) = slice_e {
-                // From an `E=PROFILE`: the E of each slice, top down.
-                let h = thickness / es.len() as f64;
-                let list: Vec<String> = es
-                    .iter()
-                    .enumerate()
-                    .map(|(i, x)| format!("{} MPa at {} m", sig(x / 1e6), sig((i as f64 + 0.5) * h)))
-                    .collect();
-                let _ =
-                    writeln!(s, "- E from the profile, per slice (mid-slice depth in the layer): {}", list.join(", "));
-                let _ = writeln!(s, "- the figures below use the mean E = {} MPa", sig(e / 1e6));
-            }
-            let c = (e / rho).sqrt();
-            let lambda = c / 100.0;
-            let _ = writeln!(s, "- wave speed C = √(E/ρ) = {} m/s", sig(c));
-            let _ = writeln!(
-                s,
-                "- wavelength at 100 Hz λ = C/f = {} m (the layer is {} λ thick)",
-                sig(lambda),
-                sig(thickness / lambda)
-            );
-            let _ = writeln!(s, "- first thickness resonance (free–fixed) C/4h = {} Hz", sig(c / (4.0 * thickness)));
-            if let Some(m) = layer_mass(track, ci, g) {
-                let _ = writeln!(s, "- mass ρ·h·A = {} kg", sig(m));
-            }
-            if *sublayers > 1 {
-                let _ = writeln!(s, "- {sublayers} slices of {} m", sig(thickness / *sublayers as f64));
-            }
-        }
-        ComponentKind::Rock { rho, cp, coupling } => {
-            let coupling = match coupling {
-                Coupling::Rigid => "rigid (the paper's: U_N = 0)",
-                Coupling::Dashpot => "dashpot (iωρCA at node N)",
-                Coupling::Cone { .. } => "cone (Wolf's cone model: K + iωC − ω²ΔM at node N)",
-            };
-            let _ = writeln!(s, "- coupling {coupling}");
-            match g.and_then(|g| g.footprint) {
-                Some(a) => {
-                    let _ = writeln!(s, "- footprint A_t = {} m²", sig(a));
-                    let _ = writeln!(s, "- impedance ρ·C·A_t = {} N·s/m", sig(rho * cp * a));
-                }
-                None => {
-                    let _ = writeln!(s, "- no `spread` in this track: no footprint area");
-                }
-            }
-        }
-        ComponentKind::External(x) => {
-            let _ = writeln!(s, "- plugin kind `{}` of `{}`", x.kind.kind_name(), x.kind.plugin_name());
-        }
+    // The kind's own facts (its physics lives in its module of the kind table).
+    for line in kinds::facts(track, ci, g) {
+        let _ = writeln!(s, "- {line}");
     }
-}
-
-fn static_stiffness(k: Stiffness, area: Option<f64>) -> Option<f64> {
-    match k {
-        Stiffness::Total(k) => Some(k),
-        Stiffness::PerArea(s) => area.map(|a| s * a),
-    }
-}
-
-fn mat_mass(mass: MatMass, thickness: f64, area: Option<f64>) -> Option<f64> {
-    match mass {
-        MatMass::Total(m) => Some(m),
-        MatMass::Density(rho) => area.map(|a| rho * thickness * a),
-    }
-}
-
-/// ρ·h·A summed over a layer's slices, each with the area at its mid-depth.
-fn layer_mass(track: &Track, ci: usize, g: Option<&Geometry>) -> Option<f64> {
-    let ComponentKind::Layer { thickness, rho, sublayers, .. } = track.components[ci].kind else {
-        return None;
-    };
-    let g = g?;
-    let z0 = g.component_depth[ci]?;
-    let n = sublayers.max(1) as usize;
-    let h = thickness / n as f64;
-    (0..n).map(|k| g.area_at(z0 + (k as f64 + 0.5) * h).map(|a| rho * h * a)).sum()
-}
-
-/// The mass that rides on a spring of stiffness `k` at component `ci`: every
-/// mass above it, up to the first spring softer than `k` (a wagon suspension
-/// isolates the wagon body).
-fn mass_above(track: &Track, ci: usize, k: f64, g: Option<&Geometry>) -> f64 {
-    let mut m = 0.0;
-    for j in (0..ci).rev() {
-        let c = &track.components[j];
-        let top = g.and_then(|g| g.component_depth[j]);
-        match &c.kind {
-            ComponentKind::Mass { mass } => m += mass,
-            ComponentKind::MassSpring { mass, k: kj, .. } => {
-                if *kj < k {
-                    break;
-                }
-                m += mass;
-            }
-            ComponentKind::Spring { stiffness, .. } => {
-                if static_stiffness(*stiffness, top.and_then(|z| g.and_then(|g| g.area_at(z)))).is_none_or(|kj| kj < k)
-                {
-                    break;
-                }
-            }
-            ComponentKind::Mat { thickness, stiffness, mass, .. } => {
-                let a = top.and_then(|z| g.and_then(|g| g.area_at(z + thickness / 2.0)));
-                if static_stiffness(*stiffness, a).is_none_or(|kj| kj < k) {
-                    break;
-                }
-                m += mat_mass(*mass, *thickness, a).unwrap_or(0.0);
-            }
-            ComponentKind::Layer { .. } => m += layer_mass(track, j, g).unwrap_or(0.0),
-            ComponentKind::Rock { .. } | ComponentKind::External(_) => break,
-        }
-    }
-    m
 }
 
 #[cfg(test)]
