@@ -330,210 +330,11 @@ fn lower_alternatives(
         let mut groups: Vec<AltGroup> = Vec::new();
         let mut ok = true;
         for s in &stmts {
-            let StmtKind::ChooseAs { component, kind, params, cost } = &s.kind else { continue };
-            let Some(comp) = stmts.iter().find_map(|c| match &c.kind {
-                StmtKind::Component { kind, name, params } if name.text == component.text => {
-                    Some((kind, params, c.span))
-                }
-                _ => None,
-            }) else {
-                if block.broken_names.contains(&component.text) {
-                    ok = false;
-                    continue;
-                }
-                let names = stmts.iter().filter_map(|c| match &c.kind {
-                    StmtKind::Component { name, .. } => Some(name.text.as_str()),
-                    _ => None,
-                });
-                let help = closest(&component.text, names)
-                    .map(|c| format!("did you mean `{c}`?"))
-                    .unwrap_or_else(|| "name a component of this track: its statement is the first alternative".into());
-                cx.push(
-                    Diagnostic::new(
-                        Code::UnknownName,
-                        component.span,
-                        format!("no component `{}` in this track", component.text),
-                    )
-                    .with_label("unknown component")
-                    .with_help(help),
-                );
+            let StmtKind::ChooseAs { component, .. } = &s.kind else { continue };
+            let Some((comp, text, cost_text)) = alternative(s, &stmts, block, registry, &cost_schema, cx) else {
                 ok = false;
                 continue;
             };
-            if let Some(p) = stmts.iter().find_map(|c| match &c.kind {
-                StmtKind::Choose { component: pc, param, .. } if pc.text == component.text => Some((param, c.span)),
-                _ => None,
-            }) {
-                cx.push(
-                    Diagnostic::new(
-                        Code::ConflictingParams,
-                        s.span,
-                        format!(
-                            "`{}` has `choose {}.{}`: choose its parameters or whole alternatives, not both",
-                            component.text, component.text, p.0.text
-                        ),
-                    )
-                    .with_label("whole alternative")
-                    .with_related(p.1, "a parameter choice here")
-                    .with_help("write each value of the parameter as its own alternative, `choose NAME as KIND …`"),
-                );
-                ok = false;
-                continue;
-            }
-            let Some(schema) = registry.get(&kind.text) else {
-                if cx.skip_plugins.is_some() {
-                    ok = false;
-                    continue;
-                }
-                let help = match closest(&kind.text, registry.kind_names()) {
-                    Some(c) => format!("did you mean `{c}`?"),
-                    None => format!("the kinds are {}", list(registry.kind_names().collect())),
-                };
-                cx.push(
-                    Diagnostic::new(Code::UnknownKind, kind.span, format!("unknown component kind `{}`", kind.text))
-                        .with_label("unknown kind")
-                        .with_help(help),
-                );
-                ok = false;
-                continue;
-            };
-            let owner = format!("`choose {} as {}`", component.text, kind.text);
-            let at = kind.span.join(component.span);
-            let v = validate(schema, params, &owner, at, &[], None, cx);
-            if !v.complete {
-                ok = false;
-                continue;
-            }
-            let Some(ck) = build_kind(schema, &v, cx, at) else {
-                ok = false;
-                continue;
-            };
-            // What the designs with this alternative would fail on.
-            let is_rock = kind.text == "rock";
-            if is_rock != (comp.0.text == "rock") {
-                let (message, help) = if is_rock {
-                    (
-                        format!("`{}` is no rock: it cannot be chosen as one", component.text),
-                        "a track has one `rock`, its last component: choose alternatives of that rock (`choose FLOOR \
-                         as rock …`)"
-                            .to_string(),
-                    )
-                } else {
-                    (
-                        format!("`{}` is the track's rock: its alternatives are rocks", component.text),
-                        format!(
-                            "a track ends in one `rock`: write `choose {} as rock …`, or add the {} as a component \
-                             above the rock",
-                            component.text, kind.text
-                        ),
-                    )
-                };
-                cx.push(
-                    Diagnostic::new(Code::Structure, at, message)
-                        .with_label(format!("as {}", kind.text))
-                        .with_related(comp.2, "written here")
-                        .with_help(help),
-                );
-                ok = false;
-                continue;
-            }
-            let needs_spread = match &schema.needs_spread {
-                crate::registry::NeedsSpread::Never => false,
-                crate::registry::NeedsSpread::Always => true,
-                crate::registry::NeedsSpread::When(ps) => ps.iter().any(|p| v.given(schema, p)),
-            };
-            let spread_above =
-                stmts.iter().any(|c| matches!(c.kind, StmtKind::Spread { .. }) && c.span.start < comp.2.start);
-            if needs_spread && !spread_above {
-                cx.push(
-                    Diagnostic::new(
-                        Code::Structure,
-                        at,
-                        format!("{owner} needs the load spreading, but `{}` stands above the `spread`", component.text),
-                    )
-                    .with_label("area unknown here")
-                    .with_related(comp.2, "the component stands here")
-                    .with_help(
-                        "choose an alternative that does not depend on area, or move the `spread` above the component",
-                    ),
-                );
-                ok = false;
-                continue;
-            }
-            // The track's sweeps stay in every design: each must fit this kind.
-            let unswept = stmts.iter().find_map(|c| match &c.kind {
-                StmtKind::Sweep { component: sc, param, .. }
-                    if sc.text == component.text && schema.param(&param.text).is_none() =>
-                {
-                    Some((param, c.span))
-                }
-                _ => None,
-            });
-            if let Some((param, sweep_span)) = unswept {
-                cx.push(
-                    Diagnostic::new(
-                        Code::Structure,
-                        at,
-                        format!(
-                            "`sweep {}.{}` cannot apply to this alternative: `{}` has no parameter `{}`",
-                            component.text, param.text, kind.text, param.text
-                        ),
-                    )
-                    .with_label("no such parameter")
-                    .with_related(sweep_span, "swept here")
-                    .with_help("sweep a parameter every alternative has, or drop the sweep while you search"),
-                );
-                ok = false;
-                continue;
-            }
-            if cost.is_none() && ck.thickness() <= 0.0 {
-                // Priced by the component's own `cost`: a `per_m3` one needs a thickness.
-                let per_m3 = stmts.iter().find_map(|c| match &c.kind {
-                    StmtKind::Cost { target, options } if target.text == component.text => {
-                        options.iter().any(|o| o.key.text == "per_m3").then_some(c.span)
-                    }
-                    _ => None,
-                });
-                if let Some(cost_span) = per_m3 {
-                    cx.push(
-                        Diagnostic::new(
-                            Code::Structure,
-                            at,
-                            format!("{owner} has no thickness, but `cost {}` is `per_m3`", component.text),
-                        )
-                        .with_label("no thickness")
-                        .with_related(cost_span, "priced per m3 here")
-                        .with_help("give this alternative its own price: `… cost per_m=…` at the end of the line"),
-                    );
-                    ok = false;
-                    continue;
-                }
-            }
-            let cost_text = match cost {
-                None => None,
-                Some(opts) => {
-                    let cv = validate(&cost_schema, opts, &format!("the cost of {owner}"), s.span, &[], None, cx);
-                    if !cv.complete {
-                        ok = false;
-                        continue;
-                    }
-                    if cv.get(&cost_schema, "per_m").is_none() && ck.thickness() <= 0.0 {
-                        cx.push(
-                            Diagnostic::new(
-                                Code::Structure,
-                                s.span,
-                                format!("{owner}: `per_m3` needs a component with a thickness"),
-                            )
-                            .with_label("no thickness")
-                            .with_help("this alternative has no volume: give its cost `per_m=…`"),
-                        );
-                        ok = false;
-                        continue;
-                    }
-                    Some(format!("cost {} {}", component.text, opts_text(opts)))
-                }
-            };
-            let text = format!("{} {} {}", kind.text, component.text, opts_text(params)).trim_end().to_string();
             match groups.iter_mut().find(|g| g.0 == component.text) {
                 Some(g) => {
                     if let Some(i) = g.1.iter().position(|a| a.0 == text && a.1 == cost_text) {
@@ -605,6 +406,214 @@ fn lower_alternatives(
         }
     }
     out
+}
+
+/// The parts of a component as written: its kind, its options, its statement.
+type Written<'a> = (&'a Ident, &'a [Opt], Span);
+
+/// One `choose NAME as KIND key=value … [cost …]`: an alternative of a
+/// component of the track that checks as a component of its kind and fits
+/// where the component stands (a rock for the rock, a `spread` above when it
+/// needs one, the track's sweeps, its price). The component as written, the
+/// alternative's text and its own cost's text; `None` when it does not fit
+/// (reported, unless the component itself has an error).
+fn alternative<'a>(
+    s: &Stmt,
+    stmts: &[&'a Stmt],
+    block: &TrackBlock,
+    registry: &Registry,
+    cost_schema: &KindSchema,
+    cx: &mut Cx,
+) -> Option<(Written<'a>, String, Option<String>)> {
+    let StmtKind::ChooseAs { component, kind, params, cost } = &s.kind else {
+        return None;
+    };
+    let Some(comp): Option<Written<'a>> = stmts.iter().find_map(|c| match &c.kind {
+        StmtKind::Component { kind, name, params } if name.text == component.text => Some((kind, &params[..], c.span)),
+        _ => None,
+    }) else {
+        if block.broken_names.contains(&component.text) {
+            return None;
+        }
+        let names = stmts.iter().filter_map(|c| match &c.kind {
+            StmtKind::Component { name, .. } => Some(name.text.as_str()),
+            _ => None,
+        });
+        let help = closest(&component.text, names)
+            .map(|c| format!("did you mean `{c}`?"))
+            .unwrap_or_else(|| "name a component of this track: its statement is the first alternative".into());
+        cx.push(
+            Diagnostic::new(
+                Code::UnknownName,
+                component.span,
+                format!("no component `{}` in this track", component.text),
+            )
+            .with_label("unknown component")
+            .with_help(help),
+        );
+        return None;
+    };
+    if let Some(p) = stmts.iter().find_map(|c| match &c.kind {
+        StmtKind::Choose { component: pc, param, .. } if pc.text == component.text => Some((param, c.span)),
+        _ => None,
+    }) {
+        cx.push(
+            Diagnostic::new(
+                Code::ConflictingParams,
+                s.span,
+                format!(
+                    "`{}` has `choose {}.{}`: choose its parameters or whole alternatives, not both",
+                    component.text, component.text, p.0.text
+                ),
+            )
+            .with_label("whole alternative")
+            .with_related(p.1, "a parameter choice here")
+            .with_help("write each value of the parameter as its own alternative, `choose NAME as KIND …`"),
+        );
+        return None;
+    }
+    let Some(schema) = registry.get(&kind.text) else {
+        if cx.skip_plugins.is_some() {
+            return None;
+        }
+        let help = match closest(&kind.text, registry.kind_names()) {
+            Some(c) => format!("did you mean `{c}`?"),
+            None => format!("the kinds are {}", list(registry.kind_names().collect())),
+        };
+        cx.push(
+            Diagnostic::new(Code::UnknownKind, kind.span, format!("unknown component kind `{}`", kind.text))
+                .with_label("unknown kind")
+                .with_help(help),
+        );
+        return None;
+    };
+    let owner = format!("`choose {} as {}`", component.text, kind.text);
+    let at = kind.span.join(component.span);
+    let v = validate(schema, params, &owner, at, &[], None, cx);
+    if !v.complete {
+        return None;
+    }
+    let Some(ck) = build_kind(schema, &v, cx, at) else {
+        return None;
+    };
+    // What the designs with this alternative would fail on.
+    let is_rock = kind.text == "rock";
+    if is_rock != (comp.0.text == "rock") {
+        let (message, help) = if is_rock {
+            (
+                format!("`{}` is no rock: it cannot be chosen as one", component.text),
+                "a track has one `rock`, its last component: choose alternatives of that rock (`choose FLOOR \
+                 as rock …`)"
+                    .to_string(),
+            )
+        } else {
+            (
+                format!("`{}` is the track's rock: its alternatives are rocks", component.text),
+                format!(
+                    "a track ends in one `rock`: write `choose {} as rock …`, or add the {} as a component \
+                     above the rock",
+                    component.text, kind.text
+                ),
+            )
+        };
+        cx.push(
+            Diagnostic::new(Code::Structure, at, message)
+                .with_label(format!("as {}", kind.text))
+                .with_related(comp.2, "written here")
+                .with_help(help),
+        );
+        return None;
+    }
+    let needs_spread = match &schema.needs_spread {
+        crate::registry::NeedsSpread::Never => false,
+        crate::registry::NeedsSpread::Always => true,
+        crate::registry::NeedsSpread::When(ps) => ps.iter().any(|p| v.given(schema, p)),
+    };
+    let spread_above = stmts.iter().any(|c| matches!(c.kind, StmtKind::Spread { .. }) && c.span.start < comp.2.start);
+    if needs_spread && !spread_above {
+        cx.push(
+            Diagnostic::new(
+                Code::Structure,
+                at,
+                format!("{owner} needs the load spreading, but `{}` stands above the `spread`", component.text),
+            )
+            .with_label("area unknown here")
+            .with_related(comp.2, "the component stands here")
+            .with_help("choose an alternative that does not depend on area, or move the `spread` above the component"),
+        );
+        return None;
+    }
+    // The track's sweeps stay in every design: each must fit this kind.
+    let unswept = stmts.iter().find_map(|c| match &c.kind {
+        StmtKind::Sweep { component: sc, param, .. }
+            if sc.text == component.text && schema.param(&param.text).is_none() =>
+        {
+            Some((param, c.span))
+        }
+        _ => None,
+    });
+    if let Some((param, sweep_span)) = unswept {
+        cx.push(
+            Diagnostic::new(
+                Code::Structure,
+                at,
+                format!(
+                    "`sweep {}.{}` cannot apply to this alternative: `{}` has no parameter `{}`",
+                    component.text, param.text, kind.text, param.text
+                ),
+            )
+            .with_label("no such parameter")
+            .with_related(sweep_span, "swept here")
+            .with_help("sweep a parameter every alternative has, or drop the sweep while you search"),
+        );
+        return None;
+    }
+    if cost.is_none() && ck.thickness() <= 0.0 {
+        // Priced by the component's own `cost`: a `per_m3` one needs a thickness.
+        let per_m3 = stmts.iter().find_map(|c| match &c.kind {
+            StmtKind::Cost { target, options } if target.text == component.text => {
+                options.iter().any(|o| o.key.text == "per_m3").then_some(c.span)
+            }
+            _ => None,
+        });
+        if let Some(cost_span) = per_m3 {
+            cx.push(
+                Diagnostic::new(
+                    Code::Structure,
+                    at,
+                    format!("{owner} has no thickness, but `cost {}` is `per_m3`", component.text),
+                )
+                .with_label("no thickness")
+                .with_related(cost_span, "priced per m3 here")
+                .with_help("give this alternative its own price: `… cost per_m=…` at the end of the line"),
+            );
+            return None;
+        }
+    }
+    let cost_text = match cost {
+        None => None,
+        Some(opts) => {
+            let cv = validate(cost_schema, opts, &format!("the cost of {owner}"), s.span, &[], None, cx);
+            if !cv.complete {
+                return None;
+            }
+            if cv.get(cost_schema, "per_m").is_none() && ck.thickness() <= 0.0 {
+                cx.push(
+                    Diagnostic::new(
+                        Code::Structure,
+                        s.span,
+                        format!("{owner}: `per_m3` needs a component with a thickness"),
+                    )
+                    .with_label("no thickness")
+                    .with_help("this alternative has no volume: give its cost `per_m=…`"),
+                );
+                return None;
+            }
+            Some(format!("cost {} {}", component.text, opts_text(opts)))
+        }
+    };
+    let text = format!("{} {} {}", kind.text, component.text, opts_text(params)).trim_end().to_string();
+    Some((comp, text, cost_text))
 }
 
 /// Whether a component statement's options give `key`.
