@@ -493,9 +493,7 @@ fn alternative<'a>(
     if !v.complete {
         return None;
     }
-    let Some(ck) = build_kind(schema, &v, cx, at) else {
-        return None;
-    };
+    let ck = build_kind(schema, &v, cx, at)?;
     // What the designs with this alternative would fail on.
     let is_rock = kind.text == "rock";
     if is_rock != (comp.0.text == "rock") {
