@@ -357,34 +357,36 @@ impl<'s> Formatter<'s> {
     /// one cell per parameter).
     fn cells(&self, s: &Stmt) -> Vec<String> {
         let reg = self.registry;
+        // The keyword as the statement table spells it (empty for a component).
+        let kw = s.kind.statement().map_or("", |st| st.keyword()).to_string();
         match &s.kind {
-            StmtKind::Version { number } => vec!["tvl".into(), number.text.clone()],
+            StmtKind::Version { number } => vec![kw.clone(), number.text.clone()],
             StmtKind::Frequency { range, options } => {
-                let mut v = vec!["frequency".into(), range_text(range)];
+                let mut v = vec![kw.clone(), range_text(range)];
                 v.extend(ordered(options, Some(reg.frequency_schema())));
                 v
             }
-            StmtKind::Bands { kind, range } => vec!["bands".into(), kind.text.clone(), range_text(range)],
-            StmtKind::Plugin { path } => vec!["plugin".into(), format!("\"{}\"", path.text)],
+            StmtKind::Bands { kind, range } => vec![kw.clone(), kind.text.clone(), range_text(range)],
+            StmtKind::Plugin { path } => vec![kw.clone(), format!("\"{}\"", path.text)],
             StmtKind::Spread { options } => {
-                let mut v = vec!["spread".into()];
+                let mut v = vec![kw.clone()];
                 v.extend(ordered(options, Some(reg.spread_schema())));
                 v
             }
             StmtKind::Load { target, amplitude, options } => {
-                let mut v = vec!["load".into(), target.text.clone(), quantity_text(amplitude)];
+                let mut v = vec![kw.clone(), target.text.clone(), quantity_text(amplitude)];
                 v.extend(ordered(options, Some(reg.load_schema())));
                 v
             }
             StmtKind::Compare { tracks, reference } => {
-                let mut v = vec!["compare".to_string()];
+                let mut v = vec![kw.clone()];
                 v.extend(tracks.iter().map(|t| t.text.clone()));
                 v.push("against".into());
                 v.push(reference.text.clone());
                 v
             }
             StmtKind::Sweep { component, param, range, options } => {
-                let mut v = vec!["sweep".into(), format!("{}.{}", component.text, param.text), range_text(range)];
+                let mut v = vec![kw.clone(), format!("{}.{}", component.text, param.text), range_text(range)];
                 v.extend(ordered(options, None));
                 v
             }
@@ -394,26 +396,25 @@ impl<'s> Formatter<'s> {
                 v
             }
             StmtKind::Transfer { name, values, options } => {
-                let mut v = vec!["transfer".into(), name.text.clone()];
+                let mut v = vec![kw.clone(), name.text.clone()];
                 v.extend(ordered(options, None));
                 v.extend(values.iter().map(|b| format!("{}={}", quantity_text(&b.band), quantity_text(&b.value))));
                 v
             }
             StmtKind::Profile { name, values, options } => {
-                let mut v = vec!["profile".into(), name.text.clone()];
+                let mut v = vec![kw.clone(), name.text.clone()];
                 v.extend(ordered(options, None));
                 v.extend(values.iter().map(|b| format!("{}={}", quantity_text(&b.band), quantity_text(&b.value))));
                 v
             }
             StmtKind::Spectrum { target, values, options } | StmtKind::Roughness { target, values, options } => {
-                let kw = if matches!(s.kind, StmtKind::Spectrum { .. }) { "spectrum" } else { "roughness" };
-                let mut v = vec![kw.to_string(), target.text.clone()];
+                let mut v = vec![kw.clone(), target.text.clone()];
                 v.extend(ordered(options, None));
                 v.extend(values.iter().map(|b| format!("{}={}", quantity_text(&b.band), quantity_text(&b.value))));
                 v
             }
             StmtKind::Choose { component, param, values } => {
-                let mut v = vec!["choose".into(), format!("{}.{}", component.text, param.text)];
+                let mut v = vec![kw.clone(), format!("{}.{}", component.text, param.text)];
                 v.extend(values.iter().map(|x| match x {
                     Value::Quantity(q) => quantity_text(q),
                     Value::Name(i) | Value::Str(i) => i.text.clone(),
@@ -421,7 +422,7 @@ impl<'s> Formatter<'s> {
                 v
             }
             StmtKind::ChooseAs { component, kind, params, cost } => {
-                let mut v = vec!["choose".into(), component.text.clone(), "as".into(), kind.text.clone()];
+                let mut v = vec![kw.clone(), component.text.clone(), "as".into(), kind.text.clone()];
                 v.extend(ordered(params, reg.get(&kind.text)));
                 if let Some(cost) = cost {
                     v.push("cost".into());
@@ -430,12 +431,12 @@ impl<'s> Formatter<'s> {
                 v
             }
             StmtKind::Cost { target, options } => {
-                let mut v = vec!["cost".into(), target.text.clone()];
+                let mut v = vec![kw.clone(), target.text.clone()];
                 v.extend(ordered(options, Some(&crate::registry::cost_schema())));
                 v
             }
             StmtKind::Limit { level, options } => {
-                let mut v = vec!["limit".into(), quantity_text(level)];
+                let mut v = vec![kw.clone(), quantity_text(level)];
                 v.extend(ordered(options, None));
                 v
             }

@@ -15,6 +15,7 @@ pub mod format;
 pub mod ir;
 pub mod registry;
 pub mod render;
+pub mod statements;
 pub mod suggest;
 pub mod syntax;
 pub mod units;
