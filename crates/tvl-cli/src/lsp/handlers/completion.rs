@@ -9,6 +9,7 @@ use lsp_types::{
     MarkupContent, MarkupKind, TextEdit,
 };
 use tvl_parser::registry::{KindSchema, ParamType, Registry};
+use tvl_parser::statements::{self, Statement};
 use tvl_parser::units::{self, Dimension};
 use tvl_parser::Span;
 
@@ -69,13 +70,7 @@ pub fn items_at(doc: &Document, offset: usize) -> Vec<CompletionItem> {
                 .map(|n| edit.item(&n.text, CompletionItemKind::MODULE, Some("track".into()), None, None))
                 .collect();
             if !after_against && index >= 2 {
-                items.push(edit.item(
-                    "against",
-                    CompletionItemKind::KEYWORD,
-                    Some("the reference track follows".into()),
-                    None,
-                    Some("1"),
-                ));
+                items.extend(edit.word(Statement::Compare, "against", CompletionItemKind::KEYWORD, Some("1")));
             }
             items
         }
@@ -85,25 +80,15 @@ pub fn items_at(doc: &Document, offset: usize) -> Vec<CompletionItem> {
             _ => {
                 let mut items = parameters(&edit, registry.frequency_schema(), typed, typed_start, &given);
                 if !typed.contains('=') && !given.contains(&"log") {
-                    items.push(edit.item(
-                        "log",
-                        CompletionItemKind::KEYWORD,
-                        Some("geometric spacing of `points=N`".into()),
-                        None,
-                        None,
-                    ));
+                    items.extend(edit.word(Statement::Frequency, "log", CompletionItemKind::KEYWORD, None));
                 }
                 items
             }
         },
         "bands" => match index {
-            1 => vec![edit.item(
-                "third-octave",
-                CompletionItemKind::ENUM_MEMBER,
-                Some("the band kind".into()),
-                None,
-                None,
-            )],
+            1 => {
+                edit.word(Statement::Bands, "third-octave", CompletionItemKind::ENUM_MEMBER, None).into_iter().collect()
+            }
             _ => Vec::new(),
         },
         "profile" => profile(&edit, &line, index, typed, &given),
@@ -128,22 +113,10 @@ fn profile(edit: &Edit<'_>, line: &LineAt<'_>, index: usize, typed: &str, given:
         ("E_min", "pressure, default 0: the lower bound of E"),
     ];
     match index {
-        2 => vec![
-            edit.item(
-                "table",
-                CompletionItemKind::KEYWORD,
-                Some("`DEPTH=E` points, linear between them".into()),
-                None,
-                None,
-            ),
-            edit.item(
-                "law",
-                CompletionItemKind::KEYWORD,
-                Some("E from the confining stress: `E_ref=… n=…`".into()),
-                None,
-                None,
-            ),
-        ],
+        2 => ["table", "law"]
+            .iter()
+            .filter_map(|w| edit.word(Statement::Profile, w, CompletionItemKind::KEYWORD, None))
+            .collect(),
         i if i >= 3 && line.tokens.get(2).is_some_and(|t| t.text == "law") && !typed.contains('=') => LAW
             .iter()
             .filter(|(k, _)| !given.contains(k))
@@ -163,6 +136,19 @@ struct Edit<'d> {
 }
 
 impl Edit<'_> {
+    /// The word `word` of `statement`, as the statement table describes it
+    /// (`None` if the table has no such word).
+    fn word(
+        &self,
+        statement: Statement,
+        word: &str,
+        kind: CompletionItemKind,
+        sort: Option<&str>,
+    ) -> Option<CompletionItem> {
+        let w = statement.info().word(word)?;
+        Some(self.item(w.word, kind, Some(w.detail.to_string()), Some(w.doc.to_string()), sort))
+    }
+
     fn item(
         &self,
         label: &str,
@@ -200,34 +186,12 @@ impl Edit<'_> {
 }
 
 fn line_start(edit: &Edit<'_>, registry: &Registry, in_track: bool) -> Vec<CompletionItem> {
-    let keywords: &[(&str, &str)] = if in_track {
-        &[
-            ("spread", "the load spreading below this point"),
-            ("load", "a harmonic force on a component's node"),
-            ("frequency", "the frequency grid of this track"),
-            ("bands", "the band summary of this track"),
-            ("sweep", "vary a parameter: `sweep COMPONENT.PARAM FROM..TO steps=N [log]`"),
-            ("spectrum", "band force spectrum at a loaded component"),
-            ("roughness", "wheel/rail roughness spectrum turned into a contact force"),
-            ("cost", "the cost of a component, per metre of track or per cubic metre"),
-            ("choose", "alternatives for a parameter, searched by `tvl optimize`"),
-        ]
-    } else {
-        &[
-            ("tvl", "the language version (first statement)"),
-            ("frequency", "the frequency grid of every track"),
-            ("bands", "the band summary of every track"),
-            ("plugin", "load component kinds from a plugin"),
-            ("track", "a track: components from the vehicle down to the rock"),
-            ("compare", "insertion loss of tracks against a reference"),
-            ("transfer", "floor velocity level to room sound level, per band"),
-            ("limit", "a room noise limit in dB(A), e.g. `limit 32dBA transfer=NAME`"),
-            ("profile", "Young's modulus against depth, for a layer's `E=NAME`: `profile NAME table …` or `law …`"),
-        ]
-    };
-    let mut items: Vec<CompletionItem> = keywords
-        .iter()
-        .map(|(k, doc)| edit.item(k, CompletionItemKind::KEYWORD, Some(doc.to_string()), None, Some("1")))
+    // The statements that may stand here (the statement table's scopes).
+    let mut items: Vec<CompletionItem> = statements::allowed(in_track)
+        .map(|s| {
+            let doc = super::hover_statement::describe(s);
+            edit.item(s.keyword, CompletionItemKind::KEYWORD, Some(s.summary.to_string()), Some(doc), Some("1"))
+        })
         .collect();
     if in_track {
         items.extend(registry.kinds().map(|k| {
@@ -348,4 +312,36 @@ fn units_after_number(edit: &Edit<'_>, value: &str, value_start: usize, dim: Dim
             edit.item_with(u, u, span, CompletionItemKind::UNIT, Some(detail), None, Some(&format!("{i:03}")))
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lsp::line_index::Encoding;
+
+    /// The keywords offered at the start of a line are those of the
+    /// statement table that may stand there, each with its summary.
+    #[test]
+    fn keywords_at_the_start_of_a_line_follow_the_table_scopes() {
+        let mut world = World::new(Encoding::Utf16, false, &[]);
+        let text = "\ntrack t {\n  \n  rock floor rho=2700kg/m3 cp=5000m/s\n}\n";
+        let uri: lsp_types::Uri = "file:///keywords.tvl".parse().unwrap();
+        let doc = world.update(uri, 1, text.to_string());
+        for (offset, in_track) in [(0, false), (text.find("  \n").unwrap() + 2, true)] {
+            let items = items_at(doc, offset);
+            let keywords: Vec<&str> = items
+                .iter()
+                .filter(|i| i.kind == Some(CompletionItemKind::KEYWORD))
+                .map(|i| i.label.as_str())
+                .collect();
+            let expected: Vec<&str> = statements::allowed(in_track).map(|s| s.keyword).collect();
+            assert_eq!(keywords, expected, "in a track: {in_track}");
+            for s in statements::allowed(in_track) {
+                let item = items.iter().find(|i| i.label == s.keyword).unwrap();
+                assert_eq!(item.detail.as_deref(), Some(s.summary));
+            }
+            let kinds = items.iter().filter(|i| i.kind == Some(CompletionItemKind::CLASS)).count();
+            assert_eq!(kinds > 0, in_track, "kinds are offered in a track only");
+        }
+    }
 }

@@ -13,6 +13,7 @@ use tvl_parser::registry::{KindSchema, Origin, ParamSchema, ParamType};
 use tvl_parser::units::{self, Dimension};
 use tvl_solver::Geometry;
 
+use super::hover_statement::{keyword, word};
 use crate::lsp::analysis::{self, LineAt};
 use crate::lsp::world::{Document, World};
 
@@ -28,87 +29,62 @@ pub fn hover(world: &World, params: HoverParams) -> Option<Hover> {
     let registry = &doc.checked.registry;
     let first = line.first()?;
     let text = token.text;
-    let markdown =
-        match first {
-            "track" => match index {
-                0 => keyword("track"),
-                1 => track_facts(doc, text.trim_end_matches('{')),
-                _ => None,
-            },
-            "spread" => match index {
-                0 => Some(statement_hover(registry.spread_schema())),
-                _ => param_hover(registry.spread_schema(), text),
-            },
-            "load" => match index {
-                0 => Some(statement_hover(registry.load_schema())),
-                1 => component_facts(doc, offset, text),
-                2 => quantity_line(text, Dimension::FORCE)
-                    .map(|v| format!("**load amplitude** (downward positive)\n\n{v}")),
-                _ => param_hover(registry.load_schema(), text),
-            },
-            "frequency" => match index {
-                0 => keyword("frequency"),
-                1 => range_hover(text),
-                _ if text == "log" => Some("**`log`** — space the `points=N` of the grid geometrically".into()),
-                _ => param_hover(registry.frequency_schema(), text),
-            },
-            "compare" => match (index, text) {
-                (0, _) => keyword("compare"),
-                (_, "against") => keyword("against"),
-                _ => track_facts(doc, text),
-            },
-            "profile" => match (index, text) {
-                (0, _) => keyword("profile"),
-                (2, "table") => Some(PROFILE_TABLE.into()),
-                (2, "law") => Some(PROFILE_LAW.into()),
-                (i, _) if i >= 3 => profile_param(text),
-                _ => None,
-            },
-            "bands" | "tvl" | "plugin" | "sweep" | "transfer" | "limit" | "spectrum" | "roughness" | "cost"
-            | "choose" => match index {
-                0 => keyword(first),
-                _ => None,
-            },
-            kind => {
-                let schema = registry.get(kind)?;
-                match index {
-                    0 => Some(kind_hover(schema)),
-                    1 => component_facts(doc, offset, text),
-                    _ => param_hover(schema, text),
-                }
+    let markdown = match first {
+        "track" => match index {
+            0 => keyword(first),
+            1 => track_facts(doc, text.trim_end_matches('{')),
+            _ => None,
+        },
+        "spread" => match index {
+            0 => Some(statement_hover(registry.spread_schema())),
+            _ => param_hover(registry.spread_schema(), text),
+        },
+        "load" => match index {
+            0 => Some(statement_hover(registry.load_schema())),
+            1 => component_facts(doc, offset, text),
+            2 => {
+                quantity_line(text, Dimension::FORCE).map(|v| format!("**load amplitude** (downward positive)\n\n{v}"))
             }
-        }?;
+            _ => param_hover(registry.load_schema(), text),
+        },
+        "frequency" => match index {
+            0 => keyword(first),
+            1 => range_hover(text),
+            _ if text == "log" => word(first, text),
+            _ => param_hover(registry.frequency_schema(), text),
+        },
+        "compare" => match (index, text) {
+            (0, _) => keyword(first),
+            (_, "against") => word(first, text),
+            _ => track_facts(doc, text),
+        },
+        "profile" => match (index, text) {
+            (0, _) => keyword(first),
+            (2, "table" | "law") => word(first, text),
+            (i, _) if i >= 3 => profile_param(text),
+            _ => None,
+        },
+        // Every other statement: the keyword, and the words of the
+        // statement after its name (`sweep … log`, `choose … as … cost`).
+        _ if keyword(first).is_some() => match index {
+            0 => keyword(first),
+            1 => None,
+            _ => word(first, text),
+        },
+        kind => {
+            let schema = registry.get(kind)?;
+            match index {
+                0 => Some(kind_hover(schema)),
+                1 => component_facts(doc, offset, text),
+                _ => param_hover(schema, text),
+            }
+        }
+    }?;
     Some(Hover {
         contents: HoverContents::Markup(MarkupContent { kind: MarkupKind::Markdown, value: markdown }),
         range: Some(doc.index.range(&doc.text, token.span)),
     })
 }
-
-fn keyword(word: &str) -> Option<String> {
-    let text = match word {
-        "tvl" => "`tvl 1` — the language version; the first statement of a file",
-        "frequency" => "`frequency FROM..TO step=…` or `points=N [log]` — the frequency grid (default 10 Hz..500 Hz, step 1 Hz); at the top for every track, or inside one track",
-        "bands" => "`bands third-octave FROM..TO` — the third-octave bands of the summary (default 20 Hz..315 Hz)",
-        "plugin" => "`plugin \"path\"` — load component kinds from a plugin library",
-        "track" => "`track NAME { … }` — one track: a chain of components from the vehicle down to a `rock`",
-        "compare" => "`compare A B … against REF` — the insertion loss of each track against the reference",
-        "against" => "`against REF` — the reference track of a comparison",
-        "sweep" => "`sweep COMPONENT.PARAM FROM..TO steps=N [log]` — solve the track for each value (several sweeps form the full grid)",
-        "transfer" => "`transfer NAME method=measured|empirical 20Hz=…dB …` — floor velocity level (re 1e-9 m/s) to room sound level, per band",
-        "limit" => "`limit 32dBA transfer=NAME` — the room noise limit; `tvl solve` reports pass or fail and the margin per track",
-        "spectrum" => "`spectrum COMPONENT 20Hz=1.2kN …` — the band force at a loaded component, replacing the unit load for levels",
-        "roughness" => "`roughness COMPONENT wheel_mass=… contact=… 20Hz=…dB …` — a roughness spectrum (dB re 1 µm) turned into a contact force",
-        "cost" => "`cost COMPONENT per_m=…` or `per_m3=… width=…` — the component's cost, for `tvl optimize`",
-        "choose" => "`choose COMPONENT.PARAM V1 V2 …` — alternatives that `tvl optimize` searches exhaustively",
-        "profile" => "`profile NAME table DEPTH=E …` or `profile NAME law E_ref=… [p_ref=…] [n=…] [K0=…] [axle=…] [E_min=…]` — Young's modulus against depth below the track's `spread` (the paper's §3.1, Fig. 3), for a layer's `E=NAME`; at the top level, names unique",
-        _ => return None,
-    };
-    Some(text.to_string())
-}
-
-const PROFILE_TABLE: &str = "**`table`** — `DEPTH=E` points (depth ≥ 0 below the `spread`, strictly increasing; E > 0): linear between points, constant beyond the first and the last";
-
-const PROFILE_LAW: &str = "**`law`** — the confining-stress law E = max(`E_min`, `E_ref`·(p/`p_ref`)^`n`), p = σ_v(1 + 2`K0`)/3, σ_v the self-weight of the layers above + `axle`/A(z)";
 
 /// A parameter of `profile NAME law …` (or a `DEPTH=E` point of a table).
 fn profile_param(token: &str) -> Option<String> {

@@ -7,3 +7,4 @@ pub mod diagnostics;
 pub mod document_symbol;
 pub mod formatting;
 pub mod hover;
+pub mod hover_statement;
