@@ -18,8 +18,8 @@ const root = path.join(__dirname, "..");
 const grammarPath = path.join(root, "syntaxes", "tvl.tmLanguage.json");
 const examplesDir = path.join(root, "..", "..", "examples");
 
-const KINDS = ["mass", "spring", "mass_spring", "mat", "layer", "rock"];
-const KEYWORDS = ["tvl", "frequency", "bands", "plugin", "track", "spread", "load", "compare", "sweep"];
+const KINDS = ["layer", "mass", "mass_spring", "mat", "rock", "spring"];
+const KEYWORDS = ["tvl", "frequency", "bands", "plugin", "track", "spread", "load", "compare", "sweep", "transfer", "limit", "spectrum", "roughness", "cost", "choose", "profile"];
 
 let passed = 0;
 let failed = 0;
