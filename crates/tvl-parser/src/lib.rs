@@ -7,6 +7,11 @@
 //! and renders them ([`render`]); [`format`](mod@format) lays a file out canonically. It
 //! knows nothing of solving, and loads no library itself: plugin statements go
 //! through a caller's [`PluginHost`].
+//!
+//! The statements of the language are listed once, in the statement table
+//! [`statements`] (keyword, scope, usage, doc): the parser's dispatch, the
+//! syntax help, the reserved words, the formatter, the language server and
+//! the editor grammar all read it.
 
 pub mod budget;
 pub mod check;

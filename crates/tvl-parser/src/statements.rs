@@ -21,9 +21,26 @@
 //!   of `tvl-cli` (`tests/editor_grammar.rs`) keeps equal to [`KEYWORDS`] and
 //!   rewrites with `TVL_UPDATE_GRAMMAR=1`.
 //!
-//! The table is written once, in the [`statements!`] invocation below, which
+//! The table is written once, in the `statements!` invocation below, which
 //! makes the [`Statement`] enum and the [`StatementInfo`] rows together: a row
 //! cannot lack its variant nor a variant its row.
+//!
+//! ## Adding a statement
+//!
+//! 1. Its row in the table below: keyword, scope, usage forms, summary, doc,
+//!    an example line, the syntax-help sentence and its words.
+//! 2. Its grammar rules in `grammar.pest` (`NAME` and `NAME_line`) and its
+//!    [`StmtKind`](crate::syntax::StmtKind) variant; the compiler then asks for
+//!    its arms in the parser (the line rule, the tree it builds,
+//!    `StmtKind::statement`) and wherever the checker matches on statements.
+//! 3. docs/language.md: its keyword in §1, its row in the table of §2, its
+//!    `###` section (`tests/docs.rs` checks all three against the table).
+//! 4. `TVL_UPDATE_GRAMMAR=1 cargo test -p tvl-cli --test editor_grammar`
+//!    regenerates the editor grammar's lists.
+//!
+//! Reserved words, "did you mean", hover and completion of the keyword follow
+//! from the row; `tests/statements.rs` places the example at the top level and
+//! in a track and holds the checker to the row's scope.
 
 /// Where a statement may stand. The checker reports a statement in the wrong
 /// place as `tvl::structure`; a test below holds it to this table.

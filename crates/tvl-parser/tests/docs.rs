@@ -95,3 +95,50 @@ fn the_section_finder_works() {
     assert_eq!(section(doc, "### `mat`"), None);
     assert_eq!(section(doc, "## B"), Some(""));
 }
+
+/// Every statement of the table (`tvl_parser::statements`) is named where §1
+/// says which statement a line is, has its own `###` section, and has a row
+/// in the table of §2 whose "where" agrees with its scope.
+#[test]
+fn every_statement_is_documented_where_the_table_says() {
+    use tvl_parser::statements::{Scope, STATEMENTS};
+    let doc = reference();
+    let first_word = &doc[doc.find("**Which statement a line is**").expect("§1 says which statement a line is")..];
+    let first_word = &first_word[..first_word.find("\n\n").unwrap_or(first_word.len())];
+    // §2 up to §3 (`section` would stop at a `# comment` in a code block).
+    let start = doc.find("\n## 2. Statements\n").expect("a section `## 2. Statements`");
+    let statements = &doc[start..start + doc[start..].find("\n## 3. ").expect("a section `## 3.`")];
+    let mut missing = Vec::new();
+    for s in STATEMENTS {
+        let kw = format!("`{}`", s.keyword);
+        if !first_word.contains(&kw) {
+            missing.push(format!("{kw} in §1, \"Which statement a line is\""));
+        }
+        let heading = statements.lines().any(|l| l.starts_with("### ") && l.contains(&kw));
+        if !heading {
+            missing.push(format!("a `### ` heading naming {kw}"));
+        }
+        let rows: Vec<&str> = statements
+            .lines()
+            .filter(|l| {
+                l.starts_with("| ") && l.split(" | ").next().is_some_and(|c| c.contains(&format!("`{} ", s.keyword)))
+            })
+            .collect();
+        if rows.is_empty() {
+            missing.push(format!("a row of the §2 table for {kw}"));
+        }
+        for row in rows {
+            let place = row.split(" | ").nth(1).unwrap_or("");
+            let (top, track) = (place.contains("top level"), place.contains("in a track"));
+            let agrees = match s.scope {
+                Scope::TopLevel => top && !track,
+                Scope::Track => track && !top,
+                Scope::Both => top && track,
+            };
+            if !agrees {
+                missing.push(format!("{kw}: the §2 row says `{place}`, the table {:?}", s.scope));
+            }
+        }
+    }
+    assert!(missing.is_empty(), "docs/language.md and the statement table disagree: {missing:#?}");
+}
