@@ -92,7 +92,8 @@ pub fn items_at(doc: &Document, offset: usize) -> Vec<CompletionItem> {
             _ => Vec::new(),
         },
         "profile" => profile(&edit, &line, index, typed, &given),
-        "tvl" | "track" | "plugin" | "sweep" => Vec::new(),
+        // The other statements offer nothing after their keyword.
+        _ if Statement::from_keyword(first).is_some() => Vec::new(),
         kind => match (registry.get(kind), index) {
             (Some(schema), i) if i >= 2 => parameters(&edit, schema, typed, typed_start, &given),
             _ => Vec::new(),
