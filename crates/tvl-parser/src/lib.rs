@@ -9,6 +9,11 @@
 //! (`tvl_solver::kinds`: each kind's schema and lowering beside its physics);
 //! nothing else of the solver is used here. It loads no library itself:
 //! plugin statements go through a caller's [`PluginHost`].
+//!
+//! The statements of the language are listed once, in the statement table
+//! [`statements`] (keyword, scope, usage, doc): the parser's dispatch, the
+//! syntax help, the reserved words, the formatter, the language server and
+//! the editor grammar all read it.
 
 pub mod budget;
 pub mod check;
@@ -16,6 +21,7 @@ pub mod diagnostic;
 pub mod format;
 pub mod registry;
 pub mod render;
+pub mod statements;
 pub mod suggest;
 pub mod syntax;
 pub mod units;
