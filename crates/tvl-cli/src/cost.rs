@@ -1,5 +1,5 @@
 //! Costs are money: `tvl solve` and `tvl optimize` compare them to the cent
-//! and print them with their cents below 100 (docs/language.md, `cost`).
+//! (docs/language.md, `cost`); [`crate::number::money`] prints them.
 //!
 //! A track's cost is a floating-point sum (`per_m3 × thickness × width` over
 //! its components), so two designs of the same price can differ in the last
@@ -10,7 +10,7 @@ use std::cmp::Ordering;
 
 /// Above this a cent is finer than the 1e-9 relative rounding of the sums, so
 /// costs are compared to ten significant digits instead.
-const CENTS_BELOW: f64 = 1e7;
+pub const CENTS_BELOW: f64 = 1e7;
 
 /// The cost as it is compared: rounded to the cent, or to ten significant
 /// digits from 1e7 on. Two costs tie when their keys are equal; as a key (not
@@ -31,22 +31,6 @@ pub fn cmp(a: f64, b: f64) -> Ordering {
     key(a).total_cmp(&key(b))
 }
 
-/// A cost for people: with its cents below 100 or when it has cents
-/// (`47.25`, `0.30`, `438.50`), without them for whole amounts from 100 on
-/// (`438`).
-pub fn display(cost: f64) -> String {
-    let k = key(cost);
-    if !k.is_finite() {
-        return format!("{k}");
-    }
-    let whole = k.abs() >= CENTS_BELOW || (k * 100.0).round() % 100.0 == 0.0;
-    if k.abs() < 100.0 || !whole {
-        format!("{k:.2}")
-    } else {
-        format!("{k:.0}")
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -59,16 +43,5 @@ mod tests {
         assert_eq!(cmp(3.0 * 1.1e9, 3.3e9), Ordering::Equal);
         assert_eq!(cmp(47.25, 47.26), Ordering::Less);
         assert_eq!(cmp(2e7, 2e7 + 1.0), Ordering::Less);
-    }
-
-    #[test]
-    fn costs_print_with_cents_below_100() {
-        assert_eq!(display(47.25), "47.25");
-        assert_eq!(display(47.25000000000001), "47.25");
-        assert_eq!(display(0.1 + 0.2), "0.30");
-        assert_eq!(display(47.0), "47.00");
-        assert_eq!(display(438.0), "438");
-        assert_eq!(display(438.5), "438.50");
-        assert_eq!(display(1e8 + 0.25), "100000000");
     }
 }

@@ -7,13 +7,14 @@
 //! `tvl-random-assembly` crate, which the `random-msd` plugin uses too, so the
 //! command and the plugin agree by construction.
 
-use std::fmt::Write as _;
+use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Args;
-use plotters::prelude::*;
 use tvl_random_assembly::assembly::{self, Subsystem};
 use tvl_random_assembly::fit::{apparent_damping, FitError};
+
+use crate::{output, report};
 
 #[derive(Args, Debug)]
 pub struct DampingArgs {
@@ -46,25 +47,6 @@ pub struct DampingArgs {
 pub enum Format {
     Table,
     Json,
-}
-
-/// `--format json` (docs/outputs.md).
-#[derive(serde::Serialize)]
-struct JsonDamping {
-    schema_version: u32,
-    subsystems: usize,
-    seed: u64,
-    material_damping: f64,
-    points: Vec<JsonPoint>,
-    plot: Option<String>,
-}
-
-#[derive(serde::Serialize)]
-struct JsonPoint {
-    cov: f64,
-    half_power_damping: f64,
-    least_squares_damping: f64,
-    resonance_ratio: f64,
 }
 
 /// One point of the curve.
@@ -176,134 +158,27 @@ fn run_inner(args: &DampingArgs) -> Result<String, String> {
     for &cov in &covs {
         points.push(point(args.subsystems, cov, args.seed, damp).map_err(|e| format!("cov {cov}: {e}"))?);
     }
-    if args.format == Format::Json {
-        if let Some(path) = &args.plot {
-            let title = format!("Apparent damping, {} random paths (seed {})", args.subsystems, args.seed);
-            let svg = render(&points, damp, &title).map_err(|e| format!("drawing the figure: {e}"))?;
-            std::fs::write(path, svg).map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
-        }
-        let json = JsonDamping {
-            schema_version: 1,
-            subsystems: args.subsystems,
-            seed: args.seed,
-            material_damping: damp,
-            points: points
-                .iter()
-                .map(|p| JsonPoint {
-                    cov: p.cov,
-                    half_power_damping: p.half_power,
-                    least_squares_damping: p.least_squares,
-                    resonance_ratio: p.resonance_ratio,
-                })
-                .collect(),
-            plot: args.plot.as_ref().map(|p| p.display().to_string()),
-        };
-        let mut out = serde_json::to_string(&json).map_err(|e| format!("writing JSON: {e}"))?;
-        out.push('\n');
-        return Ok(out);
-    }
-    let mut out = String::new();
-    let _ = writeln!(
-        out,
-        "apparent damping of {} random spring–mass–spring paths (seed {}, material damping {:.1} %)",
-        args.subsystems,
-        args.seed,
-        100.0 * damp
-    );
-    if points.len() == 1 {
-        let p = points[0];
-        let _ = writeln!(out, "  cov                  {:.1} %", 100.0 * p.cov);
-        let _ = writeln!(out, "  ξ, half-power        {:.4}", p.half_power);
-        let _ = writeln!(out, "  ξ, least squares     {:.4}", p.least_squares);
-        let _ = writeln!(out, "  f₀ / f₀ of the mean  {:.4}", p.resonance_ratio);
-    } else {
-        let _ = writeln!(out, "   cov %   ξ half-power   ξ least squares   f₀/f₀,mean");
-        for p in &points {
-            let _ = writeln!(
-                out,
-                "{:>8.1}   {:>12.4}   {:>15.4}   {:>10.4}",
-                100.0 * p.cov,
-                p.half_power,
-                p.least_squares,
-                p.resonance_ratio
-            );
-        }
-    }
+    let title = format!("Apparent damping, {} random paths (seed {})", args.subsystems, args.seed);
     if let Some(path) = &args.plot {
-        let title = format!("Apparent damping, {} random paths (seed {})", args.subsystems, args.seed);
-        let svg = render(&points, damp, &title).map_err(|e| format!("drawing the figure: {e}"))?;
-        std::fs::write(path, svg).map_err(|e| format!("cannot write `{}`: {e}", path.display()))?;
-        let _ = writeln!(out, "wrote {}", path.display());
+        let svg =
+            crate::figure::damping::render(&points, damp, &title).map_err(|e| format!("drawing the figure: {e}"))?;
+        output::write_atomic(path, |w| w.write_all(svg.as_bytes()))?;
     }
-    Ok(out)
-}
-
-const WIDTH: u32 = 900;
-const HEIGHT: u32 = 560;
-const FONT: &str = "sans-serif";
-
-fn font(px: u32) -> FontDesc<'static> {
-    (FONT, px as f64 * 1.24).into_font()
-}
-
-/// The curve of Fig. 4(d) as SVG: apparent damping (%) against cov (%).
-pub fn render(points: &[Point], damp: f64, title: &str) -> Result<String, Box<dyn std::error::Error>> {
-    let mut svg = String::new();
-    {
-        let blue = RGBColor(0x00, 0x72, 0xB2);
-        let orange = RGBColor(0xD5, 0x5E, 0x00);
-        let grey = RGBColor(0x55, 0x55, 0x55);
-        let x_hi = points.iter().map(|p| 100.0 * p.cov).fold(0.0f64, f64::max).max(1.0) * 1.05;
-        let y_hi = points.iter().map(|p| 100.0 * p.half_power.max(p.least_squares)).fold(100.0 * damp, f64::max);
-        let y_hi = (y_hi * 1.1).max(1.0);
-        let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
-        root.fill(&WHITE)?;
-        let body = root.titled(title, font(19).color(&BLACK))?;
-        let mut chart = ChartBuilder::on(&body)
-            .margin_top(8)
-            .margin_left(8)
-            .margin_right(20)
-            .margin_bottom(6)
-            .x_label_area_size(52)
-            .y_label_area_size(60)
-            .build_cartesian_2d(0.0..x_hi, 0.0..y_hi)?;
-        chart
-            .configure_mesh()
-            .x_desc("Coefficient of variation of the paths (%)")
-            .y_desc("Apparent damping ratio ξ (%)")
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_label_formatter(&|v| format!("{v:.0}"))
-            .axis_desc_style(font(15).color(&BLACK))
-            .label_style(font(13).color(&RGBColor(0x22, 0x22, 0x22)))
-            .bold_line_style(RGBColor(0xC8, 0xC8, 0xC8).stroke_width(1))
-            .light_line_style(RGBColor(0xEC, 0xEC, 0xEC).stroke_width(1))
-            .axis_style(RGBColor(0x44, 0x44, 0x44).stroke_width(1))
-            .draw()?;
-        let series = |f: fn(&Point) -> f64| points.iter().map(move |p| (100.0 * p.cov, 100.0 * f(p)));
-        chart
-            .draw_series(LineSeries::new(series(|p| p.half_power), blue.stroke_width(2)))?
-            .label("half-power bandwidth")
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], blue.stroke_width(2)));
-        chart.draw_series(series(|p| p.half_power).map(|(x, y)| Circle::new((x, y), 3, blue.filled())))?;
-        chart
-            .draw_series(LineSeries::new(series(|p| p.least_squares), orange.stroke_width(2)))?
-            .label("least-squares SDOF fit")
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], orange.stroke_width(2)));
-        chart.draw_series(series(|p| p.least_squares).map(|(x, y)| Circle::new((x, y), 3, orange.filled())))?;
-        chart
-            .draw_series(LineSeries::new(vec![(0.0, 100.0 * damp), (x_hi, 100.0 * damp)], grey.stroke_width(1)))?
-            .label("material damping")
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], grey.stroke_width(1)));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .label_font(font(14).color(&BLACK))
-            .background_style(WHITE.mix(0.9))
-            .border_style(RGBColor(0xB0, 0xB0, 0xB0))
-            .draw()?;
-        root.present()?;
-    }
-    Ok(svg)
+    let mut out = Vec::new();
+    let written = match args.format {
+        Format::Json => {
+            let plot = args.plot.as_ref().map(|p| p.display().to_string());
+            report::json::damping(&mut out, args.subsystems, args.seed, damp, &points, plot.as_deref())
+        }
+        Format::Table => report::table::damping(&mut out, args.subsystems, args.seed, damp, &points).and_then(|()| {
+            match &args.plot {
+                Some(path) => writeln!(out, "wrote {}", path.display()),
+                None => Ok(()),
+            }
+        }),
+    };
+    written.map_err(|e| format!("writing the output: {e}"))?;
+    String::from_utf8(out).map_err(|e| format!("writing the output: {e}"))
 }
 
 #[cfg(test)]
@@ -363,7 +238,7 @@ mod tests {
     #[test]
     fn the_figure_is_an_svg() {
         let pts: Vec<Point> = [0.0, 0.25, 0.5].iter().map(|&c| point(100, c, 1, 0.02).unwrap()).collect();
-        let svg = render(&pts, 0.02, "t").unwrap();
+        let svg = crate::figure::damping::render(&pts, 0.02, "t").unwrap();
         assert!(svg.starts_with("<svg") && svg.contains("least-squares SDOF fit"), "{}", &svg[..200]);
     }
 }

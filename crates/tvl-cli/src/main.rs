@@ -5,14 +5,18 @@
 mod check;
 mod cost;
 mod damping;
+mod figure;
 mod files;
 mod fmt;
 mod lsp;
+mod number;
 mod optimize;
 mod output;
 mod plot;
 mod plugins;
+mod report;
 mod solve;
+mod solve_error;
 mod sweeps;
 
 use std::path::{Path, PathBuf};

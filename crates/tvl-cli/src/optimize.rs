@@ -7,7 +7,7 @@
 //! the same diagnostics) and solved for its one track. The search is
 //! exhaustive, in parallel, up to [`MAX_DESIGNS`].
 
-use std::io::{self, IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
@@ -18,7 +18,8 @@ use tvl_parser::ir::{ExcitationKind, Model};
 use tvl_parser::{Code, Diagnostic, Plugins};
 
 use crate::files::{self, Source};
-use crate::output;
+use crate::{figure, report};
+use crate::{output, solve_error};
 
 /// The most designs `tvl optimize` evaluates; above it, it refuses rather than
 /// sampling (docs/language.md).
@@ -123,24 +124,23 @@ pub fn run(args: &OptimizeArgs, env: &crate::Env) -> u8 {
     let front = pareto(&designs);
     let limit = model.limit.as_ref().map_or(f64::NAN, |l| l.level_dba);
     if let Some(path) = &args.plot {
-        if let Err(msg) = output::write_atomic(path, |w| w.write_all(svg(&designs, &front, limit).as_bytes())) {
+        let point = |d: &Design| Some((d.cost_per_m?, d.total_dba));
+        let all: Vec<(f64, f64)> = designs.iter().filter_map(point).collect();
+        let line: Vec<(f64, f64)> = front.iter().filter_map(|&i| point(&designs[i])).collect();
+        let file =
+            std::path::Path::new(&src.name).file_name().map_or(src.name.clone(), |n| n.to_string_lossy().into_owned());
+        let title = format!("Designs: cost against room level — {file}");
+        let written = figure::pareto::render(&title, &all, &line, limit)
+            .map_err(|e| format!("cannot draw the figure: {e}"))
+            .and_then(|svg| output::write_atomic(path, |w| w.write_all(svg.as_bytes())));
+        if let Err(msg) = written {
             eprintln!("tvl: {msg}");
             return 2;
         }
     }
     let result = output::emit(args.output.as_deref(), |w| match args.format {
-        Format::Table => write_table(w, &src.name, limit, &designs, best, &front),
-        Format::Json => {
-            let j = JsonOptimize {
-                limit_dba: limit,
-                designs: designs.len(),
-                cheapest: best.map(|i| &designs[i]),
-                pareto: front.iter().map(|&i| &designs[i]).collect(),
-                all: &designs,
-            };
-            serde_json::to_writer(&mut *w, &j).map_err(io::Error::other)?;
-            writeln!(w)
-        }
+        Format::Table => report::table::optimize(w, &src.name, limit, &designs, best, &front),
+        Format::Json => report::json::optimize(w, limit, &designs, best, &front),
     });
     match result {
         Ok(()) => 0,
@@ -343,7 +343,7 @@ fn evaluate(src: &Source, model: &Model, ti: usize, idx: &[usize]) -> Result<Des
     let sol = match solved {
         Ok(s) => s,
         // The one mapping of solve errors to diagnostics that `tvl solve` uses.
-        Err(e) => return Err((text, vec![crate::solve::solve_error_diagnostic(&checked, &e)])),
+        Err(e) => return Err((text, vec![solve_error::diagnostic(&checked, &e)])),
     };
     let report = tvl_solver::levels::assess_model(&one, &sol).expect("the model has a limit");
     let a = &report.tracks[0];
@@ -397,139 +397,4 @@ pub fn pareto(designs: &[Design]) -> Vec<usize> {
         }
     }
     front
-}
-
-#[derive(Serialize)]
-struct JsonOptimize<'a> {
-    limit_dba: f64,
-    designs: usize,
-    cheapest: Option<&'a Design>,
-    pareto: Vec<&'a Design>,
-    all: &'a [Design],
-}
-
-fn describe(d: &Design) -> String {
-    let c: Vec<String> = d.choices.iter().map(|(k, v)| format!("{k}={v}")).collect();
-    if c.is_empty() {
-        format!("{} (as written)", d.track)
-    } else {
-        format!("{} with {}", d.track, c.join(" "))
-    }
-}
-
-fn write_table(
-    w: &mut dyn Write,
-    name: &str,
-    limit: f64,
-    designs: &[Design],
-    best: Option<usize>,
-    front: &[usize],
-) -> io::Result<()> {
-    let passing = designs.iter().filter(|d| d.pass).count();
-    writeln!(w, "{name}: {} designs, {passing} meet the limit of {limit:.1} dB(A)", designs.len())?;
-    writeln!(w)?;
-    match best {
-        Some(i) => {
-            let d = &designs[i];
-            writeln!(
-                w,
-                "cheapest design that meets the limit: {}\n  cost {} per m, {:.1} dB(A), margin {:+.1} dB",
-                describe(d),
-                d.cost_per_m.map_or_else(String::new, crate::cost::display),
-                d.total_dba,
-                d.margin_db
-            )?;
-        }
-        None => writeln!(w, "no design with a cost meets the limit")?,
-    }
-    writeln!(w)?;
-    writeln!(w, "Pareto front (cost against room level):")?;
-    writeln!(w, "  {:>10}  {:>8}  {:>5}  design", "cost /m", "dB(A)", "")?;
-    for &i in front {
-        let d = &designs[i];
-        writeln!(
-            w,
-            "  {:>10}  {:>8.1}  {:>5}  {}",
-            d.cost_per_m.map_or_else(String::new, crate::cost::display),
-            d.total_dba,
-            if d.pass { "PASS" } else { "FAIL" },
-            describe(d)
-        )?;
-    }
-    Ok(())
-}
-
-/// Cost (x) against room level (y): every design as a grey dot, the Pareto
-/// front as a line, the limit as a dashed line.
-fn svg(designs: &[Design], front: &[usize], limit: f64) -> String {
-    let pts: Vec<(f64, f64)> = designs.iter().filter_map(|d| Some((d.cost_per_m?, d.total_dba))).collect();
-    let (w, h, m) = (640.0, 420.0, 60.0);
-    let (mut x0, mut x1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| (a.0.min(p.0), a.1.max(p.0)));
-    let (mut y0, mut y1) = pts.iter().fold((limit, limit), |a, p| (a.0.min(p.1), a.1.max(p.1)));
-    if x1.partial_cmp(&x0) != Some(std::cmp::Ordering::Greater) {
-        x0 -= 1.0;
-        x1 += 1.0;
-    }
-    if y1.partial_cmp(&y0) != Some(std::cmp::Ordering::Greater) {
-        y0 -= 1.0;
-        y1 += 1.0;
-    }
-    let (dx, dy) = ((x1 - x0) * 0.05, (y1 - y0) * 0.05);
-    let (x0, x1, y0, y1) = (x0 - dx, x1 + dx, y0 - dy, y1 + dy);
-    let sx = |x: f64| m + (x - x0) / (x1 - x0) * (w - 2.0 * m);
-    let sy = |y: f64| h - m - (y - y0) / (y1 - y0) * (h - 2.0 * m);
-    let mut s = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" \
-         font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"{w}\" height=\"{h}\" fill=\"white\"/>\n"
-    );
-    s += &format!(
-        "<rect x=\"{m}\" y=\"{m}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"black\"/>\n",
-        w - 2.0 * m,
-        h - 2.0 * m
-    );
-    for k in 0..=4 {
-        let (x, y) = (x0 + (x1 - x0) * k as f64 / 4.0, y0 + (y1 - y0) * k as f64 / 4.0);
-        s += &format!(
-            "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>\n",
-            sx(x),
-            h - m + 18.0,
-            crate::cost::display(x)
-        );
-        s += &format!("<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{y:.1}</text>\n", m - 6.0, sy(y) + 4.0);
-    }
-    s += &format!("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">cost per metre of track</text>\n", w / 2.0, h - 16.0);
-    s += &format!(
-        "<text x=\"16\" y=\"{}\" text-anchor=\"middle\" transform=\"rotate(-90 16 {})\">room level, dB(A)</text>\n",
-        h / 2.0,
-        h / 2.0
-    );
-    if limit.is_finite() {
-        s += &format!(
-            "<line x1=\"{m}\" x2=\"{}\" y1=\"{y:.1}\" y2=\"{y:.1}\" stroke=\"#c0392b\" stroke-dasharray=\"6 4\"/>\n\
-             <text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\" fill=\"#c0392b\">limit {limit:.1} dB(A)</text>\n",
-            w - m,
-            w - m - 4.0,
-            sy(limit) - 4.0,
-            y = sy(limit)
-        );
-    }
-    for (x, y) in &pts {
-        s += &format!("<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"3\" fill=\"#999\"/>\n", sx(*x), sy(*y));
-    }
-    let line: Vec<String> = front
-        .iter()
-        .filter_map(|&i| Some(format!("{:.1},{:.1}", sx(designs[i].cost_per_m?), sy(designs[i].total_dba))))
-        .collect();
-    s += &format!("<polyline points=\"{}\" fill=\"none\" stroke=\"#1f5fa8\" stroke-width=\"2\"/>\n", line.join(" "));
-    for &i in front {
-        if let Some(c) = designs[i].cost_per_m {
-            s += &format!(
-                "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"4\" fill=\"#1f5fa8\"/>\n",
-                sx(c),
-                sy(designs[i].total_dba)
-            );
-        }
-    }
-    s += "</svg>\n";
-    s
 }

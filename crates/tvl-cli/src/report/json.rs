@@ -1,0 +1,353 @@
+//! The JSON of every command that writes it: `tvl solve --format json`
+//! (docs/schema/solve.schema.json), `tvl optimize --format json`
+//! (optimize.schema.json) and `tvl damping --format json`
+//! (damping.schema.json). Numbers are JSON numbers, written by serde to full
+//! precision; a non-finite one is `null`.
+
+use std::collections::BTreeMap;
+use std::io::{self, Write};
+
+use serde::Serialize;
+use tvl_parser::ir::Model;
+use tvl_solver::levels::{Excited, LimitReport};
+use tvl_solver::{Complex64, ModelSolution, SweepSolution, TrackSolution};
+
+use super::Solved;
+use crate::damping::Point;
+use crate::optimize::Design;
+
+#[derive(Serialize)]
+struct JsonExcited<'a> {
+    track: &'a str,
+    kind: &'a str,
+    component: &'a str,
+    nominal_hz: &'a [f64],
+    force_db: Vec<f64>,
+    floor_velocity_db: Vec<f64>,
+    floor_velocity_db_re_5e8: Vec<f64>,
+}
+
+fn json_excited<'a>(sol: &'a ModelSolution, x: &'a Excited) -> JsonExcited<'a> {
+    let (lv, din) = x.velocity_db();
+    JsonExcited {
+        track: &sol.tracks[x.track].name,
+        kind: x.kind,
+        component: &x.component,
+        nominal_hz: &sol.tracks[x.track].bands.layout.nominal_hz,
+        force_db: x.force_db(),
+        floor_velocity_db: lv,
+        floor_velocity_db_re_5e8: din,
+    }
+}
+
+#[derive(Serialize)]
+struct JsonLimit<'a> {
+    limit_dba: f64,
+    transfer: &'a str,
+    transfer_method: &'a str,
+    all_pass: bool,
+    /// The cheapest track that meets the limit, among those with a cost.
+    cheapest_passing: Option<&'a str>,
+    tracks: Vec<JsonAssessment<'a>>,
+}
+
+#[derive(Serialize)]
+struct JsonAssessment<'a> {
+    track: &'a str,
+    /// The track's cost per metre (`null` without `cost` statements).
+    cost_per_m: Option<f64>,
+    total_dba: f64,
+    margin_db: f64,
+    pass: bool,
+    nominal_hz: &'a [f64],
+    floor_velocity_db: &'a [f64],
+    floor_velocity_db_re_5e8: &'a [f64],
+    transfer_db: &'a [f64],
+    room_db: &'a [f64],
+    a_weighting_db: &'a [f64],
+    room_dba: &'a [f64],
+}
+
+fn json_limit<'a>(model: &Model, sol: &'a ModelSolution, l: &'a LimitReport) -> JsonLimit<'a> {
+    JsonLimit {
+        limit_dba: l.limit_dba,
+        transfer: &l.transfer,
+        transfer_method: l.method.as_str(),
+        all_pass: l.all_pass(),
+        cheapest_passing: super::cheapest_passing(model, l).map(|(a, _)| sol.tracks[a.track].name.as_str()),
+        tracks: l
+            .tracks
+            .iter()
+            .map(|a| JsonAssessment {
+                track: &sol.tracks[a.track].name,
+                cost_per_m: model.track_cost(a.track),
+                total_dba: a.levels.total_dba,
+                margin_db: a.margin_db,
+                pass: a.pass,
+                nominal_hz: &a.levels.nominal_hz,
+                floor_velocity_db: &a.levels.velocity_db,
+                floor_velocity_db_re_5e8: &a.levels.velocity_db_din,
+                transfer_db: &a.levels.transfer_db,
+                room_db: &a.levels.room_db,
+                a_weighting_db: &a.levels.a_weighting_db,
+                room_dba: &a.levels.room_dba,
+            })
+            .collect(),
+    }
+}
+
+/// A complex number as `[re, im]`.
+struct C(Complex64);
+
+impl Serialize for C {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        [self.0.re, self.0.im].serialize(s)
+    }
+}
+
+fn cs(v: &[Complex64]) -> Vec<C> {
+    v.iter().copied().map(C).collect()
+}
+
+#[derive(Serialize)]
+struct JsonModel<'a> {
+    schema_version: u32,
+    tracks: Vec<JsonTrack<'a>>,
+    comparisons: Vec<JsonComparison<'a>>,
+    sweeps: Vec<JsonSweep<'a>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    limit: Option<JsonLimit<'a>>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    excitations: Vec<JsonExcited<'a>>,
+}
+
+#[derive(Serialize)]
+struct JsonTrack<'a> {
+    name: &'a str,
+    frequency_hz: &'a [f64],
+    footprint_area_m2: f64,
+    nodes: Vec<JsonNode<'a>>,
+    floor: JsonFloor,
+    bands: JsonTrackBands<'a>,
+}
+
+#[derive(Serialize)]
+struct JsonNode<'a> {
+    name: &'a str,
+    depth_m: Option<f64>,
+    area_m2: Option<f64>,
+    displacement_m: Vec<C>,
+}
+
+#[derive(Serialize)]
+struct JsonFloor {
+    force_n: Vec<C>,
+    velocity_m_s: Vec<C>,
+    acceleration_m_s2: Vec<C>,
+}
+
+#[derive(Serialize)]
+struct JsonTrackBands<'a> {
+    nominal_hz: &'a [f64],
+    floor_velocity_db: &'a [f64],
+    floor_velocity_db_re_5e8: Vec<f64>,
+    floor_force_db: &'a [f64],
+}
+
+#[derive(Serialize)]
+struct JsonComparison<'a> {
+    track: &'a str,
+    reference: &'a str,
+    il_force_db: &'a [f64],
+    il_acceleration_db: &'a [f64],
+    bands: JsonComparisonBands<'a>,
+}
+
+#[derive(Serialize)]
+struct JsonComparisonBands<'a> {
+    nominal_hz: &'a [f64],
+    il_force_db: &'a [f64],
+    il_acceleration_db: &'a [f64],
+}
+
+fn json_track(t: &TrackSolution) -> JsonTrack<'_> {
+    JsonTrack {
+        name: &t.name,
+        frequency_hz: &t.frequency_hz,
+        footprint_area_m2: t.footprint_area_m2,
+        nodes: t
+            .nodes
+            .iter()
+            .map(|n| JsonNode {
+                name: &n.name,
+                depth_m: n.depth_m,
+                area_m2: n.area_m2,
+                displacement_m: cs(&n.displacement),
+            })
+            .collect(),
+        floor: JsonFloor {
+            force_n: cs(&t.floor.force),
+            velocity_m_s: cs(&t.floor.velocity),
+            acceleration_m_s2: cs(&t.floor.acceleration),
+        },
+        bands: JsonTrackBands {
+            nominal_hz: &t.bands.layout.nominal_hz,
+            floor_velocity_db: &t.bands.floor_velocity_db,
+            floor_velocity_db_re_5e8: tvl_solver::levels::velocity_levels(&t.bands).1,
+            floor_force_db: &t.bands.floor_force_db,
+        },
+    }
+}
+
+fn json_model<'a>(s: &Solved<'a>) -> JsonModel<'a> {
+    let (sol, model) = (s.solution, s.model);
+    JsonModel {
+        limit: s.limit.map(|l| json_limit(model, sol, l)),
+        excitations: s.excited.iter().map(|x| json_excited(sol, x)).collect(),
+        sweeps: sweeps(model, s.sweeps),
+        schema_version: 1,
+        tracks: sol.tracks.iter().map(json_track).collect(),
+        comparisons: sol
+            .comparisons
+            .iter()
+            .map(|c| JsonComparison {
+                track: &sol.tracks[c.track].name,
+                reference: &sol.tracks[c.reference].name,
+                il_force_db: &c.il_force_db,
+                il_acceleration_db: &c.il_acceleration_db,
+                bands: JsonComparisonBands {
+                    nominal_hz: &c.bands.layout.nominal_hz,
+                    il_force_db: &c.bands.il_force_db,
+                    il_acceleration_db: &c.bands.il_acceleration_db,
+                },
+            })
+            .collect(),
+    }
+}
+
+/// `tvl solve --format json` (docs/schema/solve.schema.json).
+pub fn solve(w: &mut dyn Write, s: &Solved) -> io::Result<()> {
+    serde_json::to_writer(&mut *w, &json_model(s)).map_err(io::Error::other)?;
+    writeln!(w)
+}
+
+/// The JSON of one sweep (docs/outputs.md, `sweeps` in docs/schema/solve.schema.json).
+#[derive(Serialize)]
+struct JsonSweep<'a> {
+    track: &'a str,
+    parameters: &'a [String],
+    values: &'a [Vec<f64>],
+    bands: JsonSweepBands<'a>,
+}
+
+#[derive(Serialize)]
+struct JsonSweepBands<'a> {
+    nominal_hz: &'a [f64],
+    floor_velocity_db: &'a [Vec<f64>],
+    floor_force_db: &'a [Vec<f64>],
+    il_acceleration_db: BTreeMap<&'a str, &'a [Vec<f64>]>,
+    il_force_db: BTreeMap<&'a str, &'a [Vec<f64>]>,
+}
+
+fn sweeps<'a>(model: &'a Model, sweeps: &'a [SweepSolution]) -> Vec<JsonSweep<'a>> {
+    sweeps
+        .iter()
+        .map(|s| JsonSweep {
+            track: &model.tracks[s.track].name,
+            parameters: &s.parameters,
+            values: &s.values,
+            bands: JsonSweepBands {
+                nominal_hz: &s.nominal_hz,
+                floor_velocity_db: &s.floor_velocity_db,
+                floor_force_db: &s.floor_force_db,
+                il_acceleration_db: s
+                    .comparisons
+                    .iter()
+                    .map(|c| (model.tracks[c.reference].name.as_str(), c.il_acceleration_db.as_slice()))
+                    .collect(),
+                il_force_db: s
+                    .comparisons
+                    .iter()
+                    .map(|c| (model.tracks[c.reference].name.as_str(), c.il_force_db.as_slice()))
+                    .collect(),
+            },
+        })
+        .collect()
+}
+
+#[derive(Serialize)]
+struct JsonOptimize<'a> {
+    limit_dba: f64,
+    designs: usize,
+    cheapest: Option<&'a Design>,
+    pareto: Vec<&'a Design>,
+    all: &'a [Design],
+}
+
+/// `tvl optimize --format json`: the limit, the number of designs, the
+/// cheapest that meets it, the Pareto front and every design.
+pub fn optimize(
+    w: &mut dyn Write,
+    limit: f64,
+    designs: &[Design],
+    best: Option<usize>,
+    front: &[usize],
+) -> io::Result<()> {
+    let j = JsonOptimize {
+        limit_dba: limit,
+        designs: designs.len(),
+        cheapest: best.map(|i| &designs[i]),
+        pareto: front.iter().map(|&i| &designs[i]).collect(),
+        all: designs,
+    };
+    serde_json::to_writer(&mut *w, &j).map_err(io::Error::other)?;
+    writeln!(w)
+}
+
+#[derive(Serialize)]
+struct JsonDamping<'a> {
+    schema_version: u32,
+    subsystems: usize,
+    seed: u64,
+    material_damping: f64,
+    points: Vec<JsonPoint>,
+    plot: Option<&'a str>,
+}
+
+#[derive(Serialize)]
+struct JsonPoint {
+    cov: f64,
+    half_power_damping: f64,
+    least_squares_damping: f64,
+    resonance_ratio: f64,
+}
+
+/// `tvl damping --format json`: every point of the curve, and the figure's
+/// file when one was drawn.
+pub fn damping(
+    w: &mut dyn Write,
+    subsystems: usize,
+    seed: u64,
+    damp: f64,
+    points: &[Point],
+    plot: Option<&str>,
+) -> io::Result<()> {
+    let json = JsonDamping {
+        schema_version: 1,
+        subsystems,
+        seed,
+        material_damping: damp,
+        points: points
+            .iter()
+            .map(|p| JsonPoint {
+                cov: p.cov,
+                half_power_damping: p.half_power,
+                least_squares_damping: p.least_squares,
+                resonance_ratio: p.resonance_ratio,
+            })
+            .collect(),
+        plot,
+    };
+    serde_json::to_writer(&mut *w, &json).map_err(io::Error::other)?;
+    writeln!(w)
+}

@@ -1,0 +1,322 @@
+//! The text tables a person reads: `tvl solve` (band levels per track, band
+//! IL per comparison, excitations, the limit, sweeps), `tvl optimize` (the
+//! cheapest design and the Pareto front) and `tvl damping`.
+
+use std::io::{self, Write};
+
+use tvl_parser::syntax::{Item, Stmt, StmtKind, SyntaxTree};
+use tvl_solver::levels::{Excited, LimitReport};
+use tvl_solver::SweepSolution;
+
+use super::Solved;
+use crate::damping::Point;
+use crate::number::{self, db, hz};
+use crate::optimize::Design;
+
+/// `tvl solve --format table`.
+pub fn solve(w: &mut dyn Write, s: &Solved) -> io::Result<()> {
+    tracks(w, s)?;
+    excited(w, s, s.excited)?;
+    if let Some(l) = s.limit {
+        limit(w, s, l)?;
+    }
+    sweeps(w, s, s.tree, s.sweeps)
+}
+
+/// Per track its band levels, per comparison its band insertion losses.
+fn tracks(w: &mut dyn Write, s: &Solved) -> io::Result<()> {
+    let (model, sol) = (s.model, s.solution);
+    writeln!(w, "{}", s.name)?;
+    for (ti, (t, track)) in sol.tracks.iter().zip(&model.tracks).enumerate() {
+        let g = &track.grid;
+        let cost = model.track_cost(ti).map(|c| format!(", cost {} per m", number::money(c))).unwrap_or_default();
+        writeln!(w)?;
+        writeln!(
+            w,
+            "track {} — {} node{}, {} frequenc{} {}–{} Hz, footprint {} m²{cost}",
+            t.name,
+            t.nodes.len(),
+            if t.nodes.len() == 1 { "" } else { "s" },
+            g.len(),
+            if g.len() == 1 { "y" } else { "ies" },
+            hz(g.frequency(0)),
+            hz(g.frequency(g.len() - 1)),
+            number::fixed(t.footprint_area_m2, 3)
+        )?;
+        writeln!(w, "  {:>8}  {:>12}  {:>12}  {:>12}", "band Hz", "L_v dB", "L_v dB", "L_F dB")?;
+        writeln!(w, "  {:>8}  {:>12}  {:>12}  {:>12}", "", "re 1e-9 m/s", "re 5e-8 m/s", "re 1 N")?;
+        let (_, din) = tvl_solver::levels::velocity_levels(&t.bands);
+        for (i, nom) in t.bands.layout.nominal_hz.iter().enumerate() {
+            writeln!(
+                w,
+                "  {:>8}  {:>12}  {:>12}  {:>12}",
+                hz(*nom),
+                db(t.bands.floor_velocity_db[i]),
+                db(din[i]),
+                db(t.bands.floor_force_db[i])
+            )?;
+        }
+    }
+    for c in &sol.comparisons {
+        let (t, r) = (s.track(c.track), s.track(c.reference));
+        writeln!(w)?;
+        writeln!(w, "insertion loss of {t} against {r} (positive: {t} transmits less)")?;
+        writeln!(w, "  {:>8}  {:>10}  {:>10}", "band Hz", "IL_F dB", "IL_a dB")?;
+        for (i, nom) in c.bands.layout.nominal_hz.iter().enumerate() {
+            writeln!(
+                w,
+                "  {:>8}  {:>10}  {:>10}",
+                hz(*nom),
+                db(c.bands.il_force_db[i]),
+                db(c.bands.il_acceleration_db[i])
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// Per excited track: the band force and the floor velocity levels it gives.
+fn excited(w: &mut dyn Write, s: &Solved, excited: &[Excited]) -> io::Result<()> {
+    for x in excited {
+        let t = &s.solution.tracks[x.track];
+        let (lv, din) = x.velocity_db();
+        let f = x.force_db();
+        writeln!(w)?;
+        writeln!(w, "track {} under its {} at {} (band force replaces the unit load)", t.name, x.kind, x.component)?;
+        writeln!(w, "  {:>8}  {:>12}  {:>12}  {:>12}", "band Hz", "F dB", "L_v dB", "L_v dB")?;
+        writeln!(w, "  {:>8}  {:>12}  {:>12}  {:>12}", "", "re 1 N", "re 1e-9 m/s", "re 5e-8 m/s")?;
+        for (i, nom) in t.bands.layout.nominal_hz.iter().enumerate() {
+            writeln!(w, "  {:>8}  {:>12}  {:>12}  {:>12}", hz(*nom), db(f[i]), db(lv[i]), db(din[i]))?;
+        }
+    }
+    Ok(())
+}
+
+/// The noise-limit section: per track the room levels per band, the total in
+/// dB(A), pass/fail and the margin; then how many tracks meet it and the
+/// cheapest of them.
+fn limit(w: &mut dyn Write, s: &Solved, l: &LimitReport) -> io::Result<()> {
+    writeln!(w)?;
+    writeln!(
+        w,
+        "noise limit {} dB(A) in the room, transfer {} ({} method): L_p = L_v(re 1e-9 m/s) + transfer",
+        number::level(l.limit_dba),
+        l.transfer,
+        l.method.as_str()
+    )?;
+    for a in &l.tracks {
+        let r = &a.levels;
+        writeln!(w)?;
+        let under = match s.excited.iter().find(|x| x.track == a.track) {
+            Some(x) => format!(" (under its {} at {})", x.kind, x.component),
+            None => String::new(),
+        };
+        let cost =
+            s.model.track_cost(a.track).map(|c| format!(", cost {} per m", number::money(c))).unwrap_or_default();
+        writeln!(
+            w,
+            "track {}{under} — {} dB(A): {}, margin {} dB{cost}",
+            s.track(a.track),
+            number::level(r.total_dba),
+            if a.pass { "PASS" } else { "FAIL" },
+            number::signed(a.margin_db)
+        )?;
+        writeln!(
+            w,
+            "  {:>8}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}",
+            "band Hz", "L_v dB", "transfer", "L_p dB", "A dB", "L_pA dBA"
+        )?;
+        for i in 0..r.nominal_hz.len() {
+            writeln!(
+                w,
+                "  {:>8}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}",
+                hz(r.nominal_hz[i]),
+                db(r.velocity_db[i]),
+                db(r.transfer_db[i]),
+                db(r.room_db[i]),
+                db(r.a_weighting_db[i]),
+                db(r.room_dba[i])
+            )?;
+        }
+    }
+    let failed = l.tracks.iter().filter(|a| !a.pass).count();
+    writeln!(w)?;
+    let (met, n) = (l.tracks.len() - failed, l.tracks.len());
+    let verb = if met == 1 { "meets" } else { "meet" };
+    writeln!(w, "{met} of {n} tracks {verb} the limit")?;
+    if let Some((a, c)) = super::cheapest_passing(s.model, l) {
+        writeln!(
+            w,
+            "cheapest track that meets the limit: {} (cost {} per m, {} dB(A))",
+            s.track(a.track),
+            number::money(c),
+            number::level(a.levels.total_dba)
+        )?;
+    }
+    Ok(())
+}
+
+/// The unit each `sweep` statement of track `track` wrote its range in (that
+/// of its first bound, else its second), in statement order: `(text, SI
+/// factor)`, `None` for bare numbers.
+pub fn written_units(tree: &SyntaxTree, track: &str) -> Vec<Option<(String, f64)>> {
+    let Some(block) = tree.items.iter().find_map(|i| match i {
+        Item::Track(b) if b.name.as_ref().is_some_and(|n| n.text == track) => Some(b),
+        _ => None,
+    }) else {
+        return Vec::new();
+    };
+    block
+        .body
+        .iter()
+        .filter_map(|i| match i {
+            Item::Stmt(Stmt { kind: StmtKind::Sweep { range, .. }, .. }) => Some(range),
+            _ => None,
+        })
+        .map(|r| {
+            let u = r.from.unit.as_ref().or(r.to.unit.as_ref())?;
+            let f = tvl_parser::registry::unit_factor(&u.text)?;
+            (f.is_finite() && f != 0.0).then(|| (u.text.clone(), f))
+        })
+        .collect()
+}
+
+/// Per sweep: the band floor velocity levels against each point, and per
+/// comparison the band IL_a against each point; the swept values in the unit
+/// the file wrote them in.
+fn sweeps(w: &mut dyn Write, s: &Solved, tree: &SyntaxTree, sweeps: &[SweepSolution]) -> io::Result<()> {
+    for sw in sweeps {
+        let track = s.model.tracks[sw.track].name.as_str();
+        let units = written_units(tree, track);
+        let unit = |i: usize| units.get(i).cloned().flatten();
+        let names: Vec<String> = sw
+            .parameters
+            .iter()
+            .enumerate()
+            .map(|(i, p)| match unit(i) {
+                Some((u, _)) => format!("{p} ({u})"),
+                None => p.clone(),
+            })
+            .collect();
+        let widths: Vec<usize> = names.iter().map(|n| (n.chars().count() + 1).max(14)).collect();
+        let head: String = names.iter().zip(&widths).map(|(n, &wd)| format!("{n:>wd$}")).collect();
+        let bands: String = sw.nominal_hz.iter().map(|&n| format!("{:>7}", hz(n))).collect();
+        let rows = |w: &mut dyn Write, data: &[Vec<f64>]| -> io::Result<()> {
+            writeln!(w, "  {head}{bands}")?;
+            for (vals, row) in sw.values.iter().zip(data) {
+                let v: String = vals
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &x)| format!("{:>wd$}", number::value(unit(i).map_or(x, |(_, f)| x / f)), wd = widths[i]))
+                    .collect();
+                let r: String = row.iter().map(|&x| format!("{:>7}", number::level(x))).collect();
+                writeln!(w, "  {v}{r}")?;
+            }
+            Ok(())
+        };
+        writeln!(w)?;
+        writeln!(
+            w,
+            "sweep of {track} over {} ({} points, values as the file writes them): floor velocity L_v, dB re \
+             1e-9 m/s, per band (Hz)",
+            sw.parameters.join(" × "),
+            sw.values.len()
+        )?;
+        rows(w, &sw.floor_velocity_db)?;
+        for c in &sw.comparisons {
+            writeln!(w)?;
+            writeln!(
+                w,
+                "sweep of {track} against {}: insertion loss IL_a, dB, per band (Hz)",
+                s.model.tracks[c.reference].name
+            )?;
+            rows(w, &c.il_acceleration_db)?;
+        }
+    }
+    Ok(())
+}
+
+/// A design in words: its track and the values chosen.
+pub fn describe(d: &Design) -> String {
+    let c: Vec<String> = d.choices.iter().map(|(k, v)| format!("{k}={v}")).collect();
+    if c.is_empty() {
+        format!("{} (as written)", d.track)
+    } else {
+        format!("{} with {}", d.track, c.join(" "))
+    }
+}
+
+/// `tvl optimize --format table`: how many designs meet the limit, the
+/// cheapest of them and the Pareto front.
+pub fn optimize(
+    w: &mut dyn Write,
+    name: &str,
+    limit: f64,
+    designs: &[Design],
+    best: Option<usize>,
+    front: &[usize],
+) -> io::Result<()> {
+    let passing = designs.iter().filter(|d| d.pass).count();
+    let money = |d: &Design| d.cost_per_m.map_or_else(String::new, number::money);
+    writeln!(w, "{name}: {} designs, {passing} meet the limit of {} dB(A)", designs.len(), number::level(limit))?;
+    writeln!(w)?;
+    match best {
+        Some(i) => {
+            let d = &designs[i];
+            writeln!(
+                w,
+                "cheapest design that meets the limit: {}\n  cost {} per m, {} dB(A), margin {} dB",
+                describe(d),
+                money(d),
+                number::level(d.total_dba),
+                number::signed(d.margin_db)
+            )?;
+        }
+        None => writeln!(w, "no design with a cost meets the limit")?,
+    }
+    writeln!(w)?;
+    writeln!(w, "Pareto front (cost against room level):")?;
+    writeln!(w, "  {:>10}  {:>8}  {:>5}  design", "cost /m", "dB(A)", "")?;
+    for &i in front {
+        let d = &designs[i];
+        writeln!(
+            w,
+            "  {:>10}  {:>8}  {:>5}  {}",
+            money(d),
+            number::level(d.total_dba),
+            if d.pass { "PASS" } else { "FAIL" },
+            describe(d)
+        )?;
+    }
+    Ok(())
+}
+
+/// `tvl damping --format table`: one point as a list, a curve as a table.
+pub fn damping(w: &mut dyn Write, subsystems: usize, seed: u64, damp: f64, points: &[Point]) -> io::Result<()> {
+    let pct = |x: f64| number::fixed(100.0 * x, 1);
+    let ratio = |x: f64| number::fixed(x, 4);
+    writeln!(
+        w,
+        "apparent damping of {subsystems} random spring–mass–spring paths (seed {seed}, material damping {} %)",
+        pct(damp)
+    )?;
+    if let [p] = points {
+        writeln!(w, "  cov                  {} %", pct(p.cov))?;
+        writeln!(w, "  ξ, half-power        {}", ratio(p.half_power))?;
+        writeln!(w, "  ξ, least squares     {}", ratio(p.least_squares))?;
+        writeln!(w, "  f₀ / f₀ of the mean  {}", ratio(p.resonance_ratio))?;
+    } else {
+        writeln!(w, "   cov %   ξ half-power   ξ least squares   f₀/f₀,mean")?;
+        for p in points {
+            writeln!(
+                w,
+                "{:>8}   {:>12}   {:>15}   {:>10}",
+                pct(p.cov),
+                ratio(p.half_power),
+                ratio(p.least_squares),
+                ratio(p.resonance_ratio)
+            )?;
+        }
+    }
+    Ok(())
+}
