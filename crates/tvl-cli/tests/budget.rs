@@ -6,6 +6,8 @@
 
 #![cfg(target_os = "linux")]
 
+mod common;
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -36,30 +38,14 @@ fn bounded(args: &[&str], stdin: &[u8]) -> Output {
         .stderr(Stdio::piped())
         .spawn()
         .expect("sh starts");
-    let pid = child.id();
     let mut input = child.stdin.take().unwrap();
     let data = stdin.to_vec();
     std::thread::spawn(move || {
         let _ = input.write_all(&data);
     });
-    let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let _ = tx.send(child.wait_with_output());
-    });
-    let out = match rx.recv_timeout(WALL) {
-        Ok(out) => out.unwrap(),
-        Err(_) => {
-            let _ = Command::new("kill").arg("-9").arg(pid.to_string()).status();
-            panic!("`tvl {}` did not finish within {WALL:?}", args.join(" "));
-        }
-    };
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        !err.contains("panicked") && !err.contains("memory allocation") && !err.contains("overflow"),
-        "`tvl {}`: {err}",
-        args.join(" ")
-    );
-    assert!(out.status.code().is_some(), "`tvl {}` died by a signal: {err}", args.join(" "));
+    let what = format!("tvl {}", args.join(" "));
+    let out = common::finish_within(child, WALL, &what);
+    common::assert_ended_cleanly(&out, &what, &["panicked", "memory allocation", "overflow"]);
     out
 }
 

@@ -6,6 +6,8 @@
 //! The time limits here only catch hangs (the debug binary is slow); the
 //! release figures are measured in docs/performance.md.
 
+mod common;
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -24,22 +26,9 @@ fn temp(name: &str) -> PathBuf {
 /// Run with a time limit; a panic message or a signal is a failure.
 fn run(args: &[&str], file: &Path, limit: Duration) -> Output {
     let child = tvl().args(args).arg(file).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().expect("tvl starts");
-    let pid = child.id();
-    // Drain the pipes on another thread (a full pipe would block the child).
-    let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let _ = tx.send(child.wait_with_output());
-    });
-    let out = match rx.recv_timeout(limit) {
-        Ok(out) => out.unwrap(),
-        Err(_) => {
-            let _ = Command::new("kill").arg("-9").arg(pid.to_string()).status();
-            panic!("`tvl {}` on {} did not finish within {limit:?}", args.join(" "), file.display());
-        }
-    };
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!err.contains("panicked") && !err.contains("overflow"), "`tvl {}`: {err}", args.join(" "));
-    assert!(out.status.code().is_some(), "`tvl {}` died by a signal", args.join(" "));
+    let what = format!("tvl {} {}", args.join(" "), file.display());
+    let out = common::finish_within(child, limit, &what);
+    common::assert_ended_cleanly(&out, &what, &["panicked", "overflow"]);
     out
 }
 

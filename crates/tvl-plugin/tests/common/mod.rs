@@ -146,3 +146,14 @@ pub fn rust_plugins_dir() -> &'static Path {
 pub fn rust_plugin(lib_name: &str) -> PathBuf {
     rust_plugins_dir().join(format!("{}{lib_name}{}", std::env::consts::DLL_PREFIX, std::env::consts::DLL_SUFFIX))
 }
+
+/// Load the C plugin `body`, expecting an error (printed, and returned).
+pub fn err(name: &str, body: &str) -> PluginError {
+    match load_c(name, body) {
+        Ok(p) => panic!("{name}: loaded, expected an error: {p:?}"),
+        Err(e) => {
+            eprintln!("{name}: {e}");
+            e
+        }
+    }
+}
