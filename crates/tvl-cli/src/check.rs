@@ -1,11 +1,13 @@
-//! `tvl check`.
+//! `tvl check`: check every file and print its diagnostics, rendered on
+//! standard error or as JSON ([`crate::report::json::check`]) on standard
+//! output.
 
 use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use tvl_parser::render;
 
-use crate::files;
+use crate::{files, output, report};
 
 #[derive(Args, Debug)]
 pub struct CheckArgs {
@@ -87,8 +89,10 @@ pub fn run(args: &CheckArgs, env: &crate::Env) -> u8 {
         }
     }
     if args.format == Format::Json {
-        let out = serde_json::json!({ "diagnostics": json });
-        println!("{}", serde_json::to_string_pretty(&out).expect("diagnostics serialise"));
+        if let Err(msg) = output::emit(None, |w| report::json::check(w, &json)) {
+            eprintln!("tvl: {msg}");
+            return 2;
+        }
     }
     if io_error {
         2

@@ -1,4 +1,5 @@
-//! The JSON of every command that writes it: `tvl solve --format json`
+//! The JSON of every command that writes it: `tvl check --format json`
+//! (check.schema.json), `tvl solve --format json`
 //! (docs/schema/solve.schema.json), `tvl optimize --format json`
 //! (optimize.schema.json) and `tvl damping --format json`
 //! (damping.schema.json). Numbers are JSON numbers, written by serde to full
@@ -11,6 +12,8 @@ use serde::Serialize;
 use tvl_parser::ir::Model;
 use tvl_solver::levels::{Excited, LimitReport};
 use tvl_solver::{Complex64, ModelSolution, SweepSolution, TrackSolution};
+
+use tvl_parser::render::JsonDiagnostic;
 
 use super::Solved;
 use crate::damping::Point;
@@ -349,5 +352,12 @@ pub fn damping(
         plot,
     };
     serde_json::to_writer(&mut *w, &json).map_err(io::Error::other)?;
+    writeln!(w)
+}
+
+/// `tvl check --format json`: the diagnostics of every file, pretty-printed.
+pub fn check(w: &mut dyn Write, diagnostics: &[JsonDiagnostic]) -> io::Result<()> {
+    let out = serde_json::json!({ "diagnostics": diagnostics });
+    serde_json::to_writer_pretty(&mut *w, &out).map_err(io::Error::other)?;
     writeln!(w)
 }
