@@ -14,6 +14,7 @@ use clap::Args;
 use tvl_random_assembly::assembly::{self, Subsystem};
 use tvl_random_assembly::fit::{apparent_damping, FitError};
 
+use crate::number::exact;
 use crate::{output, report};
 
 #[derive(Args, Debug)]
@@ -115,10 +116,11 @@ fn cov_values(cov: &str, steps: usize) -> Result<Vec<f64>, String> {
         if !cov.contains('%') && (1.0..100.0).contains(v) {
             return Err(format!(
                 "--cov must be in [0, 1), found {v}: a bare number is a fraction; write `{v}%` or `{}` for {v} percent",
-                v / 100.0
+                exact(*v / 100.0),
+                v = exact(*v)
             ));
         }
-        return Err(format!("--cov must be in [0, 1), found {v}"));
+        return Err(format!("--cov must be in [0, 1), found {}", exact(*v)));
     }
     Ok(values)
 }
@@ -143,7 +145,7 @@ fn run_inner(args: &DampingArgs) -> Result<String, String> {
     let damp = ratio(&args.damp)?;
     if !(damp > 0.0 && damp < 1.0) {
         // Undamped paths have an infinite resonance peak: no half-power width.
-        return Err(format!("--damp must be in (0, 1) (the paths need some material damping), found {damp}"));
+        return Err(format!("--damp must be in (0, 1) (the paths need some material damping), found {}", exact(damp)));
     }
     let covs = cov_values(&args.cov, args.steps)?;
     let paths = args.subsystems.saturating_mul(covs.len());
@@ -156,7 +158,7 @@ fn run_inner(args: &DampingArgs) -> Result<String, String> {
     }
     let mut points = Vec::with_capacity(covs.len());
     for &cov in &covs {
-        points.push(point(args.subsystems, cov, args.seed, damp).map_err(|e| format!("cov {cov}: {e}"))?);
+        points.push(point(args.subsystems, cov, args.seed, damp).map_err(|e| format!("cov {}: {e}", exact(cov)))?);
     }
     let title = format!("Apparent damping, {} random paths (seed {})", args.subsystems, args.seed);
     if let Some(path) = &args.plot {

@@ -96,7 +96,9 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
                     let list: Vec<String> = es
                         .iter()
                         .enumerate()
-                        .map(|(i, e)| format!("{:.3}m {:.1}MPa", (i as f64 + 0.5) * h, e / 1e6))
+                        .map(|(i, e)| {
+                            format!("{}m {}MPa", number::fixed((i as f64 + 0.5) * h, 3), number::fixed(e / 1e6, 1))
+                        })
                         .collect();
                     eprintln!(
                         "{}: layer `{}`: {} slices, E at mid-slice depth in the layer: {}",
