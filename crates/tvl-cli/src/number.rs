@@ -91,7 +91,7 @@ pub fn value(v: f64) -> String {
 pub fn money(cost: f64) -> String {
     let k = crate::cost::key(cost);
     if !k.is_finite() {
-        return format!("{k}");
+        return exact(k);
     }
     let whole = k.abs() >= crate::cost::CENTS_BELOW || (k * 100.0).round() % 100.0 == 0.0;
     if k.abs() < 100.0 || !whole {

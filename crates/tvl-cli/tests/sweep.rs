@@ -50,3 +50,29 @@ fn the_table_has_a_section_per_sweep() {
     assert!(t.contains("sweep of with_mat over mat.s × mat.thickness (10 points"));
     assert!(t.contains("sweep of with_mat against no_mat: insertion loss IL_a"));
 }
+
+/// A band below 10 Hz is named as everywhere else (`3.15`, `1.25`), in the
+/// sweep's CSV header and table, not rounded to one decimal (`3.1`, `1.2`).
+#[test]
+fn bands_below_10_hz_keep_their_names() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("sweep-low-bands");
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/sweep-mat.tvl"))
+        .unwrap()
+        .replace("frequency 10Hz..500Hz step=1Hz", "frequency 1Hz..20Hz points=200 log\nbands third-octave 1.25Hz..16Hz");
+    let file = dir.join("low.tvl");
+    std::fs::write(&file, text).unwrap();
+    let run = |args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_tvl")).arg("solve").args(args).arg(&file).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let csv = run(&["--format", "csv", "--bands"]);
+    let header = csv.lines().find(|l| l.starts_with("mat.s,mat.thickness,")).unwrap();
+    for band in ["1.25", "3.15", "6.3", "12.5"] {
+        assert!(header.contains(&format!("floor_velocity_db_{band}hz,")), "{header}");
+    }
+    assert!(!header.contains("_3.1hz") && !header.contains("_1.2hz"), "{header}");
+    let table = run(&[]);
+    assert!(table.contains("   3.15   ") && table.contains("   1.25   "), "{table}");
+}
