@@ -59,7 +59,10 @@ fn bands_below_10_hz_keep_their_names() {
     std::fs::create_dir_all(&dir).unwrap();
     let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/sweep-mat.tvl"))
         .unwrap()
-        .replace("frequency 10Hz..500Hz step=1Hz", "frequency 1Hz..20Hz points=200 log\nbands third-octave 1.25Hz..16Hz");
+        .replace(
+            "frequency 10Hz..500Hz step=1Hz",
+            "frequency 1Hz..20Hz points=200 log\nbands third-octave 1.25Hz..16Hz",
+        );
     let file = dir.join("low.tvl");
     std::fs::write(&file, text).unwrap();
     let run = |args: &[&str]| {
