@@ -142,7 +142,7 @@ fn cov_values(cov: &str, steps: usize) -> Result<Vec<f64>, String> {
 }
 
 pub fn run(args: &DampingArgs) -> u8 {
-    match run_inner(args) {
+    match compute(args) {
         Ok(text) => {
             print!("{text}");
             0
@@ -154,7 +154,10 @@ pub fn run(args: &DampingArgs) -> u8 {
     }
 }
 
-fn run_inner(args: &DampingArgs) -> Result<String, String> {
+/// What `tvl damping` prints for `args` (the table, or the JSON with
+/// `--format json`), having written the `--plot` figure; `Err` is the message
+/// of a usage error (exit status 2).
+pub fn compute(args: &DampingArgs) -> Result<String, String> {
     if !(1..=1_000_000).contains(&args.subsystems) {
         return Err(format!("--subsystems must be in 1 … 1000000, found {}", args.subsystems));
     }

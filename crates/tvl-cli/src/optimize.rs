@@ -82,15 +82,7 @@ pub fn run(args: &OptimizeArgs, env: &crate::Env) -> u8 {
         eprintln!("tvl: {}: `tvl optimize` needs a `limit` statement (e.g. `limit 32dBA transfer=NAME`)", src.name);
         return 2;
     }
-    let jobs = match design_jobs(&src, model) {
-        Ok(jobs) => jobs,
-        Err(d) => {
-            files::report(&src, std::slice::from_ref(&d));
-            return 1;
-        }
-    };
-
-    let bar = ProgressBar::with_draw_target(Some(jobs.len() as u64), ProgressDrawTarget::hidden());
+    let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::hidden());
     if std::io::stderr().is_terminal() {
         bar.set_draw_target(ProgressDrawTarget::stderr());
         bar.set_style(
@@ -99,26 +91,23 @@ pub fn run(args: &OptimizeArgs, env: &crate::Env) -> u8 {
                 .progress_chars("=> "),
         );
     }
-    let results: Vec<Result<Design, (String, Vec<Diagnostic>)>> = jobs
-        .par_iter()
-        .map(|(ti, idx)| {
-            let r = evaluate(&src, model, *ti, idx);
-            bar.inc(1);
-            r
-        })
-        .collect();
+    let searched = search(&src, model, &|done, total| {
+        bar.set_length(total as u64);
+        bar.set_position(done as u64);
+    });
     bar.finish_and_clear();
-    let mut designs = Vec::with_capacity(results.len());
-    for r in results {
-        match r {
-            Ok(d) => designs.push(d),
-            Err((text, diags)) => {
-                eprintln!("tvl: a design of {} failed:", src.name);
-                files::report_text(&format!("{} (design)", src.name), &text, &diags);
-                return 1;
-            }
+    let designs = match searched {
+        Ok(designs) => designs,
+        Err(Failure::Refused(d)) => {
+            files::report(&src, std::slice::from_ref(&d));
+            return 1;
         }
-    }
+        Err(Failure::Design { text, diagnostics }) => {
+            eprintln!("tvl: a design of {} failed:", src.name);
+            files::report_text(&format!("{} (design)", src.name), &text, &diagnostics);
+            return 1;
+        }
+    };
     let best = cheapest(&designs);
     let front = pareto(&designs);
     let limit = model.limit.as_ref().map_or(f64::NAN, |l| l.level_dba);
@@ -130,17 +119,7 @@ pub fn run(args: &OptimizeArgs, env: &crate::Env) -> u8 {
     }
     let result = output::emit(args.output.as_deref(), |w| match args.format {
         Format::Table => write_table(w, &src.name, limit, &designs, best, &front),
-        Format::Json => {
-            let j = JsonOptimize {
-                limit_dba: limit,
-                designs: designs.len(),
-                cheapest: best.map(|i| &designs[i]),
-                pareto: front.iter().map(|&i| &designs[i]).collect(),
-                all: &designs,
-            };
-            serde_json::to_writer(&mut *w, &j).map_err(io::Error::other)?;
-            writeln!(w)
-        }
+        Format::Json => w.write_all(json(limit, &designs).as_bytes()),
     });
     match result {
         Ok(()) => 0,
@@ -149,6 +128,50 @@ pub fn run(args: &OptimizeArgs, env: &crate::Env) -> u8 {
             2
         }
     }
+}
+
+/// Why [`search`] found no designs.
+#[derive(Debug)]
+pub enum Failure {
+    /// Too many designs, or too much work (`tvl::too_large`), at the file's first `choose`.
+    Refused(Diagnostic),
+    /// A design did not check or solve: its text and its diagnostics.
+    Design { text: String, diagnostics: Vec<Diagnostic> },
+}
+
+/// Every design of the file (`src`, checked as `model`, which has a `limit`),
+/// evaluated in parallel on rayon's pool, in the search order (each track's
+/// designs, its first `choose` varying slowest). `progress(done, total)` is
+/// called after each design.
+pub fn search(src: &Source, model: &Model, progress: &(dyn Fn(usize, usize) + Sync)) -> Result<Vec<Design>, Failure> {
+    let jobs = design_jobs(src, model).map_err(Failure::Refused)?;
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let results: Vec<Result<Design, (String, Vec<Diagnostic>)>> = jobs
+        .par_iter()
+        .map(|(ti, idx)| {
+            let r = evaluate(src, model, *ti, idx);
+            progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, jobs.len());
+            r
+        })
+        .collect();
+    results.into_iter().map(|r| r.map_err(|(text, diagnostics)| Failure::Design { text, diagnostics })).collect()
+}
+
+/// The text of `tvl optimize --format json` (with its final newline) for the
+/// designs of [`search`] against the limit `limit_dba`.
+pub fn json(limit_dba: f64, designs: &[Design]) -> String {
+    let best = cheapest(designs);
+    let front = pareto(designs);
+    let j = JsonOptimize {
+        limit_dba,
+        designs: designs.len(),
+        cheapest: best.map(|i| &designs[i]),
+        pareto: front.iter().map(|&i| &designs[i]).collect(),
+        all: designs,
+    };
+    let mut out = serde_json::to_string(&j).expect("designs serialise");
+    out.push('\n');
+    out
 }
 
 /// The work guard: every design of every track, as (track, index of each of

@@ -739,6 +739,18 @@ fn json_model<'a>(
     }
 }
 
+/// The text of `tvl solve --format json` (with its final newline) for a
+/// model, its full solution ([`tvl_solver::solve_model`]) and its sweeps
+/// ([`sweeps::solve_all`]): the noise limit and the excitations are assessed
+/// here, as the command does. The Python package's `Result.to_json()` is this.
+pub fn json(model: &Model, sol: &ModelSolution, sweeps: &[SweepSolution]) -> String {
+    let limit = tvl_solver::levels::assess_model(model, sol);
+    let excited = tvl_solver::levels::excited_model(model, sol);
+    let mut out = Vec::new();
+    write_json(&mut out, sol, model, sweeps, limit.as_ref(), &excited).expect("writing to memory does not fail");
+    String::from_utf8(out).expect("serde_json writes UTF-8")
+}
+
 fn write_json(
     w: &mut dyn Write,
     sol: &ModelSolution,
