@@ -304,7 +304,7 @@ fn solve_failed(py: Python<'_>, src: &Source, diags: &[Diagnostic]) -> PyErr {
 
 /// A solved model: arrays are views of its memory (read-only; each keeps the
 /// solution alive).
-#[pyclass(frozen, module = "tvl._tvl")]
+#[pyclass(frozen, weakref, module = "tvl._tvl")]
 struct Solution {
     loaded: Arc<Loaded>,
     sol: ModelSolution,
