@@ -125,9 +125,7 @@ fn edits_for(
     // The other members of `param`'s alternative (`k` for `s`): removed.
     let rivals: Vec<&str> = schema
         .alternative_of(param)
-        .map(|a| {
-            a.sets.iter().filter(|s| !s.iter().any(|n| n == param)).flatten().map(String::as_str).collect()
-        })
+        .map(|a| a.sets.iter().filter(|s| !s.iter().any(|n| n == param)).flatten().map(String::as_str).collect())
         .unwrap_or_default();
     let mut replaced = false;
     for o in params {

@@ -26,7 +26,12 @@ use tvl_parser::render::{self, Style};
 use tvl_parser::{Diagnostic, Plugins, Registry};
 use tvl_solver::{ModelSolution, SweepSolution};
 
-pyo3::create_exception!(_tvl, SolveFailed, pyo3::exceptions::PyRuntimeError, "A solve that failed: (message, diagnostics).");
+pyo3::create_exception!(
+    _tvl,
+    SolveFailed,
+    pyo3::exceptions::PyRuntimeError,
+    "A solve that failed: (message, diagnostics)."
+);
 
 /// Why a file's plugin statements are not loaded: the package runs no plugin code.
 const NO_PLUGINS: &str = "the Python package runs no plugin code";
@@ -92,7 +97,12 @@ fn check_file(path: PathBuf, allow_paths: Vec<PathBuf>) -> PyResult<Checked> {
 
 /// Diagnostics as dicts: the fields of `tvl check --format json`, and
 /// `rendered`, the text `tvl check` prints.
-fn diagnostics_list<'py>(py: Python<'py>, diags: &[Diagnostic], name: &str, text: &str) -> PyResult<Bound<'py, PyList>> {
+fn diagnostics_list<'py>(
+    py: Python<'py>,
+    diags: &[Diagnostic],
+    name: &str,
+    text: &str,
+) -> PyResult<Bound<'py, PyList>> {
     let list = PyList::empty(py);
     for (d, j) in diags.iter().zip(render::json_all(diags, name, text)) {
         let x = PyDict::new(py);
@@ -359,7 +369,12 @@ impl Solution {
     }
     /// Node `n`'s displacement (m), a view; velocity (m/s) and acceleration
     /// (m/s²) are computed from it (iω U, −ω² U) into new arrays.
-    fn node<'py>(slf: &Bound<'py, Self>, t: usize, n: usize, quantity: &str) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
+    fn node<'py>(
+        slf: &Bound<'py, Self>,
+        t: usize,
+        n: usize,
+        quantity: &str,
+    ) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
         let tr = slf.get().track(t)?;
         let node = tr.nodes.get(n).ok_or_else(|| PyValueError::new_err(format!("no node {n}")))?;
         let factor = |f: f64| {

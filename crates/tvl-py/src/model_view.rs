@@ -130,10 +130,8 @@ fn describe(kind: &ComponentKind, registry: &Registry) -> (String, Vec<(String, 
         }
         ComponentKind::External(x) => {
             let name = x.kind.kind_name().to_string();
-            let names: Vec<String> = registry
-                .get(&name)
-                .map(|k| k.params.iter().map(|p| p.name.clone()).collect())
-                .unwrap_or_default();
+            let names: Vec<String> =
+                registry.get(&name).map(|k| k.params.iter().map(|p| p.name.clone()).collect()).unwrap_or_default();
             let v = x
                 .values
                 .iter()
@@ -144,4 +142,3 @@ fn describe(kind: &ComponentKind, registry: &Registry) -> (String, Vec<(String, 
         }
     }
 }
-
