@@ -101,7 +101,7 @@ pub fn run(args: &CheckArgs, env: &crate::Env) -> u8 {
 
 /// A file that could not be read, as a JSON diagnostic (`tvl::io`) at its
 /// start, so that a tool reading the JSON sees why nothing was checked.
-fn io_diagnostic(path: &std::path::Path, msg: &str) -> render::JsonDiagnostic {
+pub fn io_diagnostic(path: &std::path::Path, msg: &str) -> render::JsonDiagnostic {
     render::JsonDiagnostic {
         code: "tvl::io".into(),
         severity: tvl_parser::Severity::Error,

@@ -62,7 +62,8 @@ pub fn read_input(path: &Path) -> std::io::Result<Vec<u8>> {
     tvl_parser::read_limited(path, MAX_INPUT, true)
 }
 
-fn io_reason(e: &std::io::Error) -> String {
+/// Why a file could not be read, in the words of every command's message.
+pub fn io_reason(e: &std::io::Error) -> String {
     match e.kind() {
         std::io::ErrorKind::InvalidInput | std::io::ErrorKind::FileTooLarge => e.to_string(),
         std::io::ErrorKind::NotFound => "no such file".into(),

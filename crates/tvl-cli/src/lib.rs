@@ -7,7 +7,7 @@
 //! [`solve::json`], the search of [`optimize::search`], the curve of
 //! [`damping::compute`]. The binary is [`main`].
 
-mod check;
+pub mod check;
 pub mod cost;
 pub mod damping;
 pub mod files;

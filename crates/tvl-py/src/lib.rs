@@ -18,7 +18,7 @@ use std::sync::Arc;
 
 use numpy::ndarray::ArrayView1;
 use numpy::{Complex64, Element, PyArray1};
-use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyPermissionError, PyValueError};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use tvl_cli::files::Source;
@@ -26,6 +26,12 @@ use tvl_parser::render::{self, Style};
 use tvl_parser::{Diagnostic, Plugins, Registry};
 use tvl_solver::{ModelSolution, SweepSolution};
 
+pyo3::create_exception!(
+    _tvl,
+    ReadFailed,
+    pyo3::exceptions::PyRuntimeError,
+    "A file that could not be read: (kind, message, diagnostic)."
+);
 pyo3::create_exception!(
     _tvl,
     SolveFailed,
@@ -77,22 +83,48 @@ fn check_text(text: &str, name: &str, dir: Option<PathBuf>, allow_paths: Vec<Pat
 /// Read and check a file as `tvl check` does (at most 12 MB, a regular file).
 #[pyfunction]
 #[pyo3(signature = (path, allow_paths=Vec::new()))]
-fn check_file(path: PathBuf, allow_paths: Vec<PathBuf>) -> PyResult<Checked> {
+fn check_file(py: Python<'_>, path: PathBuf, allow_paths: Vec<PathBuf>) -> PyResult<Checked> {
     let allowed = canonical_folders(&allow_paths)?;
     let name = render::escape_controls(&path.display().to_string()).into_owned();
-    let bytes = tvl_cli::files::read_input(&path).map_err(|e| {
-        let msg = format!("cannot read `{name}`: {e}");
-        match e.kind() {
-            std::io::ErrorKind::NotFound => PyFileNotFoundError::new_err(format!("cannot read `{name}`: no such file")),
-            std::io::ErrorKind::PermissionDenied => PyPermissionError::new_err(msg),
-            _ => PyOSError::new_err(msg),
-        }
-    })?;
+    let bytes = match tvl_cli::files::read_input(&path) {
+        Ok(b) => b,
+        Err(e) => return Err(read_failed(py, &path, &name, &e)),
+    };
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => Path::new(".").to_path_buf(),
     };
     Ok(Checked { inner: Arc::new(check_loaded(name, &bytes, dir, allowed)) })
+}
+
+/// `ReadFailed(kind, message, diagnostic)`: the message and the `tvl::io`
+/// diagnostic of `tvl check` for a file that cannot be read.
+fn read_failed(py: Python<'_>, path: &Path, name: &str, e: &std::io::Error) -> PyErr {
+    let msg = format!("cannot read `{name}`: {}", tvl_cli::files::io_reason(e));
+    let kind = match e.kind() {
+        std::io::ErrorKind::NotFound => "not_found",
+        std::io::ErrorKind::PermissionDenied => "permission",
+        _ => "other",
+    };
+    let j = tvl_cli::check::io_diagnostic(path, &msg);
+    let d = PyDict::new(py);
+    let filled = (|| -> PyResult<()> {
+        d.set_item("code", &j.code)?;
+        d.set_item("severity", "error")?;
+        d.set_item("message", &j.message)?;
+        d.set_item("file", &j.file)?;
+        d.set_item("line", j.line)?;
+        d.set_item("column", j.column)?;
+        d.set_item("offset", j.span.offset)?;
+        d.set_item("length", j.span.length)?;
+        d.set_item("help", &j.help)?;
+        d.set_item("rendered", format!("{}: {msg}\n", j.code))?;
+        Ok(())
+    })();
+    match filled {
+        Ok(()) => ReadFailed::new_err((kind, msg, d.unbind())),
+        Err(e) => e,
+    }
 }
 
 /// Diagnostics as dicts: the fields of `tvl check --format json`, and
@@ -504,6 +536,7 @@ fn _tvl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(damping, m)?)?;
     m.add_function(wrap_pyfunction!(frequency_count, m)?)?;
     m.add("SolveFailed", m.py().get_type::<SolveFailed>())?;
+    m.add("ReadFailed", m.py().get_type::<ReadFailed>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -64,11 +64,16 @@ def test_invalid_utf8_and_binary(tmp_path, monkeypatch):
         assert got == cli_diagnostics_in(tmp_path, n)
 
 
-def test_io_errors_are_os_errors(tmp_path):
-    with pytest.raises(FileNotFoundError, match="no such file"):
-        tvl.load(tmp_path / "missing.tvl")
-    with pytest.raises(OSError, match="directory"):
-        tvl.load(tmp_path)
+def test_io_errors_are_model_errors_and_os_errors(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "folder.tvl").mkdir()
+    for name, os_type in (("missing.tvl", FileNotFoundError), ("folder.tvl", OSError)):
+        with pytest.raises(tvl.FileError) as e:
+            tvl.load(name)
+        assert isinstance(e.value, tvl.ModelError) and isinstance(e.value, os_type)
+        got = [(d.file, d.code, d.severity, d.line, d.column, d.message, d.help) for d in e.value.diagnostics]
+        assert got == cli_diagnostics_in(tmp_path, name)
+        assert str(e.value) == e.value.diagnostics[0].message
     with pytest.raises(TypeError):
         tvl.loads(b"track")
     with pytest.raises(ValueError, match="allow_paths"):

@@ -44,6 +44,7 @@ __all__ = [
     "Damping",
     "Diagnostic",
     "ModelError",
+    "FileError",
     "SolveError",
     "TvlWarning",
 ]
@@ -121,6 +122,32 @@ class SolveError(RuntimeError):
         super().__init__(message)
 
 
+class FileError(ModelError, OSError):
+    """A file that cannot be read: a ModelError whose one diagnostic is the
+    ``tvl::io`` of ``tvl check --format json``, and an OSError (a
+    FileNotFoundError or PermissionError where that is the cause)."""
+
+    def __str__(self) -> str:
+        return self.note
+
+
+class _FileNotFound(FileError, FileNotFoundError):
+    pass
+
+
+class _PermissionDenied(FileError, PermissionError):
+    pass
+
+
+_FILE_ERRORS = {"not_found": _FileNotFound, "permission": _PermissionDenied}
+
+
+def _file_error(e: Exception) -> FileError:
+    kind, message, diag = e.args
+    err = _FILE_ERRORS.get(kind, FileError)(_diagnostics([diag]), diag["file"], message)
+    return err
+
+
 def _solve_error(e: Exception) -> SolveError:
     message, raw = e.args
     return SolveError(message, _diagnostics(raw))
@@ -134,11 +161,15 @@ def load(path: PathLike, *, allow_paths: Sequence[PathLike] = ()) -> "Model":
     """Read and check a ``.tvl`` file. ``file="…"`` data is read from the
     file's folder and below, and from the folders ``allow_paths``.
 
-    Raises ModelError when the file has errors, OSError (FileNotFoundError,
-    PermissionError) when it cannot be read. Warnings are issued as
+    Raises ModelError when the file has errors, FileError (a ModelError and
+    an OSError: FileNotFoundError, PermissionError) when it cannot be read.
+    Warnings are issued as
     TvlWarning and kept in ``model.warnings``.
     """
-    checked = _tvl.check_file(_os.fspath(path), [_os.fspath(p) for p in allow_paths])
+    try:
+        checked = _tvl.check_file(_os.fspath(path), [_os.fspath(p) for p in allow_paths])
+    except _tvl.ReadFailed as e:
+        raise _file_error(e) from None
     return Model._from_checked(checked)
 
 

@@ -34,6 +34,8 @@ class ModelError(ValueError):
     @property
     def errors(self) -> List[Diagnostic]: ...
 
+class FileError(ModelError, OSError): ...
+
 class SolveError(RuntimeError):
     diagnostics: List[Diagnostic]
 
