@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """The cost of calling tvl from Python (docs/performance.md, "Python").
 
-1. A 10^6-point solve: `Model.solve(spectra=False)` from Python against the
-   same solve in Rust (`crates/tvl-solver/examples/peer.rs`, which calls the
-   same `solve_model_bands` on as many threads), on bench/table2-alt3.tvl
-   with its grid replaced by 10^6 points.
+1. A 10^6-point solve: `tvl.loads(text).solve(spectra=False)` from Python
+   against the same check and solve in Rust, `tvl solve` (its band table:
+   the same `solve_model_bands` on as many threads), wall time of each, on
+   bench/table2-alt3.tvl with its grid replaced by 10^6 points.
 2. 1000 variants: a Python loop that solves 1000 values of the mat's bed
    modulus with `with_values` (each a new text, checked and solved), against
    the NumPy peer (numpy_chain.py, an independent program outside this
@@ -13,7 +13,7 @@
     TVL_PEER=DIR python bench/python.py [ROUNDS]    (default 3 rounds; best round reported)
 
 Needs the package installed with an optimised build
-(`pip install ./crates/tvl-py`) and builds the Rust example in release.
+(`pip install ./crates/tvl-py`) and builds the command in release.
 TVL_PEER names the folder of numpy_chain.py and table2_alt3.json. The peer
 runs in this process, with its numpy: run the script with OPENBLAS_CORETYPE
 and OPENBLAS_L2_SIZE unset (`env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE`),
@@ -26,6 +26,7 @@ import os
 import pathlib
 import subprocess
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -37,17 +38,15 @@ POINTS = 1_000_000
 VARIANTS = 1000
 
 
-def rust_solve_seconds(threads: int) -> float:
-    out = subprocess.run(
-        [str(ROOT / "target/release/examples/peer"), "bench/table2-alt3.tvl", "--points", str(POINTS), "--threads", str(threads)],
-        cwd=ROOT, capture_output=True, text=True, check=True,
-    ).stdout
-    return float(out.split()[1])
-
-
-def python_solve_seconds(model: "tvl.Model") -> float:
+def rust_solve_seconds(path: pathlib.Path) -> float:
     t = time.perf_counter()
-    model.solve(spectra=False)
+    subprocess.run([str(ROOT / "target/release/tvl"), "solve", str(path)], cwd=ROOT, capture_output=True, check=True)
+    return time.perf_counter() - t
+
+
+def python_solve_seconds(text: str) -> float:
+    t = time.perf_counter()
+    tvl.loads(text, name="alt3-1e6.tvl").solve(spectra=False)
     return time.perf_counter() - t
 
 
@@ -60,18 +59,21 @@ def peer_module(folder: pathlib.Path):
 
 def main() -> int:
     rounds = int(sys.argv[1]) if len(sys.argv) > 1 else 3
-    subprocess.run(["cargo", "build", "--release", "-q", "-p", "tvl-solver", "--example", "peer"], cwd=ROOT, check=True)
+    subprocess.run(["cargo", "build", "--release", "-q", "-p", "tvl-cli"], cwd=ROOT, check=True)
     text = (ROOT / "bench/table2-alt3.tvl").read_text()
-    big = tvl.loads(text.replace("frequency 10Hz..500Hz step=1Hz", f"frequency 10Hz..500Hz points={POINTS}"), name="alt3-1e6.tvl")
+    big_text = text.replace("frequency 10Hz..500Hz step=1Hz", f"frequency 10Hz..500Hz points={POINTS}")
     threads = os.cpu_count() or 1
-    big.solve(spectra=False)  # warm up
-    py, rs = [], []
-    for r in range(rounds):
-        rs.append(rust_solve_seconds(threads))
-        py.append(python_solve_seconds(big))
-        print(f"round {r + 1}: 10^6 points, Rust {rs[-1]:.3f} s, Python {py[-1]:.3f} s", flush=True)
-    print(f"10^6-point solve ({threads} threads): Rust {min(rs):.3f} s, Python {min(py):.3f} s, "
-          f"Python/Rust {min(py) / min(rs):.3f}")
+    with tempfile.TemporaryDirectory() as tmp:
+        big = pathlib.Path(tmp) / "alt3-1e6.tvl"
+        big.write_text(big_text)
+        python_solve_seconds(big_text)  # warm up
+        py, rs = [], []
+        for r in range(rounds):
+            rs.append(rust_solve_seconds(big))
+            py.append(python_solve_seconds(big_text))
+            print(f"round {r + 1}: 10^6 points, Rust {rs[-1]:.3f} s, Python {py[-1]:.3f} s", flush=True)
+    print(f"10^6-point check and solve ({threads} threads): Rust (tvl solve) {min(rs):.3f} s, "
+          f"Python {min(py):.3f} s, Python/Rust {min(py) / min(rs):.3f}")
 
     peer_dir = pathlib.Path(os.environ.get("TVL_PEER", ""))
     if not os.environ.get("TVL_PEER") or not (peer_dir / "numpy_chain.py").exists():

@@ -62,10 +62,20 @@ fn canonical_folders(dirs: &[PathBuf]) -> PyResult<Vec<PathBuf>> {
         .collect()
 }
 
+/// The built-in kinds, built once (a check of a small file costs less than
+/// building the registry).
+fn registry() -> &'static Registry {
+    static REGISTRY: std::sync::OnceLock<Registry> = std::sync::OnceLock::new();
+    REGISTRY.get_or_init(Registry::builtin)
+}
+
+/// Below this many element-frequencies a solve runs on the calling thread
+/// alone (about a millisecond): starting threads would cost more than it.
+const SMALL_WORK: f64 = 2.0e5;
+
 fn check_loaded(name: String, bytes: &[u8], dir: PathBuf, allowed: Vec<PathBuf>) -> Loaded {
-    let registry = Registry::builtin();
     let (text, checked) =
-        tvl_parser::check_bytes_with(bytes, &registry, Plugins::Skip { reason: NO_PLUGINS }, Some(&dir), &allowed);
+        tvl_parser::check_bytes_with(bytes, registry(), Plugins::Skip { reason: NO_PLUGINS }, Some(&dir), &allowed);
     Loaded { src: Source { name, text, checked, dir }, allowed }
 }
 
@@ -280,19 +290,27 @@ impl Checked {
                 )));
             }
         }
-        let work = {
-            let loaded = loaded.clone();
-            move || {
-                let model = loaded.src.checked.model.as_ref().expect("checked above");
-                let sol = if full {
-                    tvl_solver::solve_model(model)
-                } else {
-                    tvl_solver::solve_model_bands(model, tvl_solver::SolveOptions::default())
-                }?;
-                Ok((sol, tvl_cli::sweeps::solve_all(model)?))
-            }
+        // A small model (the usual one of a loop over `with_values`) is
+        // solved on this thread, the GIL released: it takes about a
+        // millisecond, less than starting threads. A large one runs on every
+        // core, on a thread of its own, interruptible.
+        let small = model.sweeps.is_empty() && model_view::work(model) < SMALL_WORK;
+        let solve = move |loaded: &Loaded, options: tvl_solver::SolveOptions| {
+            let model = loaded.src.checked.model.as_ref().expect("checked above");
+            let sol =
+                if full { tvl_solver::solve_model_with(model, options) } else { tvl_solver::solve_model_bands(model, options) }?;
+            let sweeps = if model.sweeps.is_empty() { Vec::new() } else { tvl_cli::sweeps::solve_all(model)? };
+            Ok::<_, tvl_solver::SolveError>((sol, sweeps))
         };
-        match interrupt::run(py, work)? {
+        let solved = if small {
+            let one = tvl_solver::SolveOptions::threads(1);
+            let l = loaded.clone();
+            py.detach(move || solve(&l, one))
+        } else {
+            let l = loaded.clone();
+            interrupt::run(py, move || solve(&l, tvl_solver::SolveOptions::default()))?
+        };
+        match solved {
             Ok((sol, sweeps)) => Ok(Solution { loaded, sol, sweeps, spectra: full }),
             Err(e) => {
                 let d = tvl_cli::solve::solve_error_diagnostic(&loaded.src.checked, &e);

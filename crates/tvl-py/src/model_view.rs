@@ -73,6 +73,11 @@ pub fn frequency_count(model: &Model) -> usize {
     model.tracks.iter().map(|t| t.grid.len()).sum()
 }
 
+/// The element-frequencies of a solve of every track: nodes × frequencies.
+pub fn work(model: &Model) -> f64 {
+    model.tracks.iter().map(|t| t.nodes.len() as f64 * t.grid.len() as f64).sum()
+}
+
 /// Whether a track of the model is driven by a `roughness` (which needs the
 /// full spectra).
 pub fn has_roughness(model: &Model) -> bool {
