@@ -297,8 +297,11 @@ impl Checked {
         let small = model.sweeps.is_empty() && model_view::work(model) < SMALL_WORK;
         let solve = move |loaded: &Loaded, options: tvl_solver::SolveOptions| {
             let model = loaded.src.checked.model.as_ref().expect("checked above");
-            let sol =
-                if full { tvl_solver::solve_model_with(model, options) } else { tvl_solver::solve_model_bands(model, options) }?;
+            let sol = if full {
+                tvl_solver::solve_model_with(model, options)
+            } else {
+                tvl_solver::solve_model_bands(model, options)
+            }?;
             let sweeps = if model.sweeps.is_empty() { Vec::new() } else { tvl_cli::sweeps::solve_all(model)? };
             Ok::<_, tvl_solver::SolveError>((sol, sweeps))
         };

@@ -327,8 +327,10 @@ class Model:
         the grid (as ``tvl solve --format table``): no per-frequency arrays
         and no ``to_json()`` then.
 
-        The GIL is released while the solver works on all cores; Ctrl-C
-        interrupts it. Raises SolveError.
+        The GIL is released while the solver works. A large solve (above
+        2e5 element-frequencies, or with sweeps) runs on every core and
+        Ctrl-C interrupts it; a small one runs on the calling thread.
+        Raises SolveError.
         """
         if quantity not in _NODE_UNITS:
             raise ValueError(f'quantity is "disp", "vel" or "acc", not {quantity!r}')
