@@ -223,3 +223,24 @@ fn warn_non_finite(src: &Source, sol: &tvl_solver::ModelSolution) -> bool {
     }
     warned
 }
+
+/// The text of `tvl solve --format json` (with its final newline) for a
+/// model, its full solution ([`tvl_solver::solve_model`]) and its sweeps
+/// ([`crate::sweeps::solve_all`]): the noise limit and the excitations are
+/// assessed here, as the command does. The Python package's
+/// `Result.to_json()` is this.
+pub fn json(
+    model: &tvl_parser::ir::Model,
+    solution: &tvl_solver::ModelSolution,
+    sweeps: &[tvl_solver::SweepSolution],
+) -> String {
+    let limit = tvl_solver::levels::assess_model(model, solution);
+    let excited = tvl_solver::levels::excited_model(model, solution);
+    // The JSON does not read the syntax tree (only the table and CSV name a
+    // sweep's units as written).
+    let tree = tvl_parser::syntax::SyntaxTree::default();
+    let solved = Solved { name: "", model, tree: &tree, solution, sweeps, limit: limit.as_ref(), excited: &excited };
+    let mut out = Vec::new();
+    report::json::solve(&mut out, &solved).expect("writing to memory does not fail");
+    String::from_utf8(out).expect("serde_json writes UTF-8")
+}
