@@ -3,6 +3,11 @@
 //! written through, a symbolic link is followed, a replaced file keeps its
 //! permissions, a name at the length limit works, and devices or oversized
 //! files are refused as inputs instead of being read forever.
+//!
+//! Unix only: every case is about Unix file semantics (symbolic links, device
+//! files, permission bits, `/dev/null`); on Windows the CI's cross build
+//! compiles the Windows paths of `output.rs`.
+#![cfg(unix)]
 
 use std::os::unix::fs::PermissionsExt;
 use std::path::{Path, PathBuf};
