@@ -1,5 +1,5 @@
 //! `tvl._tvl`: the extension module under the Python package `tvl`
-//! (python/tvl/__init__.py holds the Pythonic layer: `load`, `Model`,
+//! (the modules of python/tvl/ hold the Pythonic layer: `load`, `Model`,
 //! `Result`, pandas, matplotlib). Nothing here parses or computes physics:
 //! files are checked by `tvl-parser`, solved by `tvl-solver`, and the JSON,
 //! the design search and the damping curve are those of the `tvl` command

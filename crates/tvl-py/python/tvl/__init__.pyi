@@ -1,5 +1,5 @@
 # Type stub of the `tvl` package (editors complete from it). The docs are in
-# __init__.py and docs/python.md.
+# the package's modules (python/tvl/_*.py) and docs/python.md.
 import os
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
