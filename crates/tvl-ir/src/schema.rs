@@ -18,6 +18,37 @@ pub enum ParamType {
     Integer,
     /// One of a set of words (`coupling=rigid`).
     Choice(Vec<String>),
+    /// A CSV table read from `NAME="file.csv"`: a header line naming the
+    /// columns, then rows of quantities with their units (a [`DataTable`]).
+    Table,
+}
+
+/// One cell of a [`DataTable`]: its value in SI and the dimension of its
+/// unit, `None` for a bare number.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cell {
+    pub value: f64,
+    pub dim: Option<Dimension>,
+}
+
+/// A row of a [`DataTable`], with its line in the file (1-based).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableRow {
+    pub line: usize,
+    pub cells: Vec<Cell>,
+}
+
+/// A table parameter's value as the front end read it: the file's name as
+/// written, its header's column names (trimmed, as written) and its rows,
+/// each with as many cells as the header has columns. A kind's lowering
+/// checks what the columns mean and rejects what does not fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DataTable {
+    pub file: String,
+    /// The line of the header (1-based).
+    pub header_line: usize,
+    pub columns: Vec<String>,
+    pub rows: Vec<TableRow>,
 }
 
 /// A bound of an allowed range.
@@ -294,9 +325,16 @@ pub struct Params<'a> {
     pub schema: &'a KindSchema,
     pub values: &'a [Option<f64>],
     pub given: &'a [bool],
+    /// Per schema parameter, the table read for a [`ParamType::Table`]
+    /// parameter (empty, or `None`, for the others).
+    pub tables: &'a [Option<Arc<DataTable>>],
 }
 
 impl Params<'_> {
+    /// The table of parameter `name`, if it was read.
+    pub fn table(&self, name: &str) -> Option<&DataTable> {
+        self.schema.param_index(name).and_then(|i| self.tables.get(i)).and_then(|t| t.as_deref())
+    }
     /// The value of parameter `name` in SI, if it has one.
     pub fn get(&self, name: &str) -> Option<f64> {
         self.schema.param_index(name).and_then(|i| self.values.get(i).copied().flatten())
@@ -337,6 +375,8 @@ pub enum RejectionKind {
     ConflictingParams,
     /// A parameter the given ones need.
     MissingParam,
+    /// A value of the wrong dimension, or one without its unit.
+    Unit,
     /// A value the front end has already reported (missing or invalid): the
     /// component is not made, and no second diagnostic is written.
     Incomplete,

@@ -336,6 +336,8 @@ pub enum ElementError {
     NonFinite,
     /// |K12 − K21| exceeded [`PLUGIN_SYMMETRY_TOLERANCE`] · max|K|.
     Asymmetric { relative: f64 },
+    /// A tabulated stiffness asked for outside its table (Hz).
+    OutOfRange { frequency: f64, lo: f64, hi: f64 },
 }
 
 impl fmt::Display for ElementError {
@@ -345,6 +347,9 @@ impl fmt::Display for ElementError {
             ElementError::NonFinite => write!(f, "the plugin returned a non-finite stiffness"),
             ElementError::Asymmetric { relative } => {
                 write!(f, "the plugin returned a non-symmetric stiffness (|K12 − K21| = {relative:.3e} · max|K|)")
+            }
+            ElementError::OutOfRange { frequency, lo, hi } => {
+                write!(f, "{frequency} Hz is outside its table ({lo}–{hi} Hz)")
             }
         }
     }

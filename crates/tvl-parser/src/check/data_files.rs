@@ -4,6 +4,7 @@
 
 use super::Cx;
 use crate::diagnostic::{Code, Diagnostic, Span};
+use crate::ir::schema::{Cell, DataTable, TableRow};
 use crate::syntax::{BandValue, Ident, Quantity, Value};
 
 /// The band values of a statement that may read them from `file="…"`: the
@@ -59,58 +60,9 @@ pub(super) fn banded(inline: &[BandValue], options: &[crate::syntax::Opt], owner
             continue;
         };
         let span = path.span;
-        let Some(dir) = cx.dir.clone() else {
-            cx.push(
-                Diagnostic::new(Code::Structure, span, format!("{owner}: `file` cannot be read here"))
-                    .with_label("not read")
-                    .with_help("the folder of this text is not known (it is not a saved file): write the bands inline"),
-            );
+        let Some(text) = read_text(path, owner, "write the bands inline", cx) else {
             out.ok = false;
             continue;
-        };
-        let full = match data_path(&dir, &path.text, &cx.allowed) {
-            Ok(full) => full,
-            Err(why) => {
-                cx.push(
-                    Diagnostic::new(Code::UnknownName, span, format!("cannot read `{}`: {why}", path.text))
-                        .with_label("outside the file's folder")
-                        .with_help(
-                            "data files are read from the folder of the .tvl file and below; to read another \
-                             folder, give `--allow-path DIR` (e.g. `tvl solve --allow-path ../data model.tvl`)",
-                        ),
-                );
-                out.ok = false;
-                continue;
-            }
-        };
-        let text = match read_data_file(&full) {
-            Ok(bytes) => match String::from_utf8(bytes) {
-                Ok(t) => t,
-                Err(_) => {
-                    cx.push(
-                        Diagnostic::new(Code::Syntax, span, format!("`{}` is not valid UTF-8", path.text))
-                            .with_label("not text")
-                            .with_help("save the CSV file as UTF-8 text"),
-                    );
-                    out.ok = false;
-                    continue;
-                }
-            },
-            Err(e) => {
-                let reason = match e.kind() {
-                    std::io::ErrorKind::InvalidInput | std::io::ErrorKind::FileTooLarge => e.to_string(),
-                    std::io::ErrorKind::NotFound => "no such file".to_string(),
-                    std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
-                    _ => e.to_string(),
-                };
-                cx.push(
-                    Diagnostic::new(Code::UnknownName, span, format!("cannot read `{}`: {reason}", path.text))
-                        .with_label("cannot read")
-                        .with_help("the path is relative to the folder of the .tvl file: check its name and place"),
-                );
-                out.ok = false;
-                continue;
-            }
         };
         let mut data_lines = 0usize;
         let mut rows = 0usize;
@@ -166,6 +118,177 @@ pub(super) fn banded(inline: &[BandValue], options: &[crate::syntax::Opt], owner
         }
     }
     out
+}
+
+/// The text of the data file `path` names, read relative to the folder of
+/// the .tvl file (or an allowed one), bounded in size; every problem is a
+/// diagnostic at the path. `inline` is the help when there is no folder.
+fn read_text(path: &Ident, owner: &str, inline: &str, cx: &mut Cx) -> Option<String> {
+    let span = path.span;
+    let Some(dir) = cx.dir.clone() else {
+        cx.push(
+            Diagnostic::new(Code::Structure, span, format!("{owner}: `file` cannot be read here"))
+                .with_label("not read")
+                .with_help(format!("the folder of this text is not known (it is not a saved file): {inline}")),
+        );
+        return None;
+    };
+    let full = match data_path(&dir, &path.text, &cx.allowed) {
+        Ok(full) => full,
+        Err(why) => {
+            cx.push(
+                Diagnostic::new(Code::UnknownName, span, format!("cannot read `{}`: {why}", path.text))
+                    .with_label("outside the file's folder")
+                    .with_help(
+                        "data files are read from the folder of the .tvl file and below; to read another \
+                         folder, give `--allow-path DIR` (e.g. `tvl solve --allow-path ../data model.tvl`)",
+                    ),
+            );
+            return None;
+        }
+    };
+    let text = match read_data_file(&full) {
+        Ok(bytes) => match String::from_utf8(bytes) {
+            Ok(t) => t,
+            Err(_) => {
+                cx.push(
+                    Diagnostic::new(Code::Syntax, span, format!("`{}` is not valid UTF-8", path.text))
+                        .with_label("not text")
+                        .with_help("save the CSV file as UTF-8 text"),
+                );
+                return None;
+            }
+        },
+        Err(e) => {
+            let reason = match e.kind() {
+                std::io::ErrorKind::InvalidInput | std::io::ErrorKind::FileTooLarge => e.to_string(),
+                std::io::ErrorKind::NotFound => "no such file".to_string(),
+                std::io::ErrorKind::PermissionDenied => "permission denied".to_string(),
+                _ => e.to_string(),
+            };
+            cx.push(
+                Diagnostic::new(Code::UnknownName, span, format!("cannot read `{}`: {reason}", path.text))
+                    .with_label("cannot read")
+                    .with_help("the path is relative to the folder of the .tvl file: check its name and place"),
+            );
+            return None;
+        }
+    };
+    Some(text)
+}
+
+/// The table of a [`ParamType::Table`](crate::registry::ParamType::Table)
+/// parameter from `NAME="file.csv"`: the first line that is not blank or a
+/// `#` comment names the columns, each further line is a row of as many
+/// quantities (a number and its unit, e.g. `80MN/m`, `31.5Hz`, `0.2`), given
+/// to the kind in SI with their units' dimensions. Every problem is a
+/// diagnostic at the path that names the line; what the columns mean is the
+/// kind's to check.
+pub(super) fn table(value: &Value, pname: &str, owner: &str, cx: &mut Cx) -> Option<DataTable> {
+    let Value::Str(path) = value else {
+        cx.push(super::values::table_takes_path(pname, value.span()));
+        return None;
+    };
+    let text = read_text(path, owner, "a table is read from a saved file only", cx)?;
+    let span = path.span;
+    let file = short_text(&path.text);
+    let mut header: Option<(usize, Vec<String>)> = None;
+    let mut rows = Vec::new();
+    let mut ok = true;
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        let Some((_, columns)) = &header else {
+            header = Some((i + 1, fields.iter().map(|f| short_text(f)).collect()));
+            continue;
+        };
+        if fields.len() != columns.len() {
+            cx.push(
+                Diagnostic::new(
+                    Code::Syntax,
+                    span,
+                    format!(
+                        "`{file}` line {}: expected {} values ({}), found {}: `{}`",
+                        i + 1,
+                        columns.len(),
+                        columns.join(","),
+                        fields.len(),
+                        short_text(line)
+                    ),
+                )
+                .with_label(format!("bad row in line {}", i + 1))
+                .with_help("each row has one value per column of the header, separated by commas"),
+            );
+            ok = false;
+            continue;
+        }
+        let mut cells = Vec::with_capacity(fields.len());
+        for f in fields {
+            match cell(f, span) {
+                Ok(c) => cells.push(c),
+                Err((code, why, help)) => {
+                    cx.push(
+                        Diagnostic::new(code, span, format!("`{file}` line {}: {why}", i + 1))
+                            .with_label(format!("bad value in line {}", i + 1))
+                            .with_help(help),
+                    );
+                    ok = false;
+                    break;
+                }
+            }
+        }
+        if cells.len() == columns.len() {
+            rows.push(TableRow { line: i + 1, cells });
+        }
+    }
+    let Some((header_line, columns)) = header else {
+        cx.push(
+            Diagnostic::new(Code::MissingParam, span, format!("`{file}` has no header and no rows"))
+                .with_label("empty")
+                .with_help("start with a header line naming the columns, then one row per line"),
+        );
+        return None;
+    };
+    ok.then_some(DataTable { file, header_line, columns, rows })
+}
+
+/// One cell of a table: a finite number and its unit, in SI.
+fn cell(text: &str, span: Span) -> Result<Cell, (Code, String, String)> {
+    let q = (text.len() <= MAX_FIELD).then(|| split_quantity(text, span)).flatten();
+    let Some(q) = q else {
+        return Err((
+            Code::Syntax,
+            format!("expected a number with its unit, found `{}`", short_text(text)),
+            "write a number and its unit with no space, e.g. `31.5Hz`, `80MN/m`, `0.2`".into(),
+        ));
+    };
+    let n: f64 = match q.number.parse() {
+        Ok(n) if f64::is_finite(n) => n,
+        _ => {
+            return Err((
+                Code::Range,
+                format!("`{}` is not a finite number", short_text(&q.number)),
+                "numbers must be finite 64-bit values".into(),
+            ))
+        }
+    };
+    let Some(u) = q.unit else { return Ok(Cell { value: n, dim: None }) };
+    match crate::units::parse_unit(&u.text) {
+        Ok(unit) if (n * unit.factor).is_finite() => Ok(Cell { value: n * unit.factor, dim: Some(unit.dim) }),
+        Ok(_) => Err((
+            Code::Range,
+            format!("`{}` is too large to represent", short_text(text)),
+            "numbers must be finite 64-bit values".into(),
+        )),
+        Err(_) => Err((
+            Code::Unit,
+            format!("unknown unit `{}` in `{}`", short_text(&u.text), short_text(text)),
+            "write a unit tvl knows, e.g. `Hz`, `MN/m`, `kN/mm`, `N/mm3`, `MN/m3`".into(),
+        )),
+    }
 }
 
 /// `31.5`, `-38.2dB`, `1.2 kN` → a quantity whose spans are all `span`.

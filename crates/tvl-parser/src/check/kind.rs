@@ -13,7 +13,7 @@ use crate::registry::KindSchema;
 /// a rejection becomes a diagnostic with the kind's code, text and place.
 pub(super) fn build_kind(schema: &KindSchema, v: &Values, cx: &mut Cx, at: Span) -> Option<ComponentKind> {
     let given: Vec<bool> = v.given.iter().map(Option::is_some).collect();
-    let params = Params { schema, values: &v.values, given: &given };
+    let params = Params { schema, values: &v.values, given: &given, tables: &v.tables };
     let Some(lowered) = tvl_solver::kinds::lower(&params) else {
         // A plugin kind whose library was not loaded: nothing to lower.
         cx.unloaded_kinds = true;
@@ -29,6 +29,7 @@ pub(super) fn build_kind(schema: &KindSchema, v: &Values, cx: &mut Cx, at: Span)
         R::Range => Code::Range,
         R::ConflictingParams => Code::ConflictingParams,
         R::MissingParam => Code::MissingParam,
+        R::Unit => Code::Unit,
     };
     let span = r.parameter.and_then(|p| schema.param_index(p)).and_then(|i| v.given[i]).unwrap_or(at);
     cx.push(rejection_diagnostic(code, r, span));

@@ -73,6 +73,7 @@ pub(super) fn lower_track(
     if b.ok {
         b.ok &= b.work_fits(&grid, gspan, cx);
     }
+    b.ok &= b.frequencies_inside(&grid, gspan, cx);
 
     b.ok &= profile::resolve(&mut b.components, b.spread.as_ref(), cx);
     let nodes = b.nodes(cx);
@@ -292,6 +293,9 @@ impl<'a> Block<'a> {
             self.ok = false;
             return;
         };
+        if !needs && tvl_solver::kinds::limits(&ck).needs_spread {
+            self.spread_stands_before(s, &owner, at, cx);
+        }
         let src = cx.source(s.span);
         if let Some(p) = pending {
             cx.profile_layers.push((src, p));
@@ -400,6 +404,59 @@ impl<'a> Block<'a> {
             ),
         });
         self.ok = false;
+    }
+
+    /// Every component whose kind has a frequency range (a measured table)
+    /// must cover the whole grid: else an error at its table (the first
+    /// table parameter written), with the grid as related.
+    fn frequencies_inside(&self, grid: &Grid, gspan: Option<Span>, cx: &mut Cx) -> bool {
+        let f = grid.frequencies();
+        let (Some(&lo), Some(&hi)) = (f.first(), f.last()) else { return true };
+        let mut ok = true;
+        for ((c, _, _), (v, schema, at)) in self.components.iter().zip(&self.comp_values) {
+            let limits = tvl_solver::kinds::limits(&c.kind);
+            let Some((a, z)) = limits.frequencies.filter(|_| !limits.covers(lo, hi)) else { continue };
+            let span = schema
+                .params
+                .iter()
+                .position(|p| p.ty == ParamType::Table)
+                .and_then(|i| v.given[i])
+                .unwrap_or(*at);
+            let n = |x: f64| super::short(x);
+            let mut extend = Vec::new();
+            if lo < a * (1.0 - tvl_solver::kinds::RANGE_SLACK) {
+                extend.push(format!("down to {} Hz", n(lo)));
+            }
+            if hi > z * (1.0 + tvl_solver::kinds::RANGE_SLACK) {
+                extend.push(format!("up to {} Hz", n(hi)));
+            }
+            let mut d = Diagnostic::new(
+                Code::Frequency,
+                span,
+                format!(
+                    "`{} {}` is defined from {} to {} Hz, but the frequency grid runs from {} to {} Hz",
+                    schema.name,
+                    c.name,
+                    n(a),
+                    n(z),
+                    n(lo),
+                    n(hi)
+                ),
+            )
+            .with_label(format!("defined {}–{} Hz", n(a), n(z)))
+            .with_help(format!(
+                "extend the table {}, or narrow `frequency` to {}–{} Hz",
+                extend.join(" and "),
+                n(a),
+                n(z)
+            ));
+            if let Some(g) = gspan {
+                d = d.with_related(g, "the grid");
+            }
+            cx.push(d);
+            ok = false;
+        }
+        ok
     }
 
     /// The elements a component adds, against the file's element limit: the

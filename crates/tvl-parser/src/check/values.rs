@@ -136,6 +136,10 @@ pub(super) fn eval_quantity(
                 return None;
             }
             ParamType::Choice(_) => unreachable!("choices are not quantities"),
+            ParamType::Table => {
+                cx.push(table_takes_path(pname, q.span));
+                return None;
+            }
         }
     }
     let v = match &q.unit {
@@ -246,6 +250,8 @@ pub struct Values {
     pub values: Vec<Option<f64>>,
     pub given: Vec<Option<Span>>,
     pub complete: bool,
+    /// Per parameter, the table read for a [`ParamType::Table`] one.
+    pub tables: Vec<Option<std::sync::Arc<crate::ir::schema::DataTable>>>,
 }
 
 impl Values {
@@ -274,6 +280,7 @@ pub(super) fn validate(
     let n = schema.params.len();
     let mut values: Vec<Option<f64>> = vec![None; n];
     let mut given: Vec<Option<Span>> = vec![None; n];
+    let mut tables: Vec<Option<std::sync::Arc<crate::ir::schema::DataTable>>> = vec![None; n];
     let mut complete = true;
     // Parameters an unknown key was taken for (`thicknes` → `thickness`): their
     // "missing" error would only repeat the did-you-mean.
@@ -348,6 +355,16 @@ pub(super) fn validate(
             complete = false;
             continue;
         };
+        if p.ty == ParamType::Table {
+            match super::data_files::table(value, &p.name, owner, cx) {
+                Some(t) => {
+                    values[idx] = Some(0.0);
+                    tables[idx] = Some(std::sync::Arc::new(t));
+                }
+                None => complete = false,
+            }
+            continue;
+        }
         match eval_value(value, p, cx) {
             Some(v) => {
                 if check_range(p, v, value, cx) {
@@ -390,7 +407,14 @@ pub(super) fn validate(
             }
         }
     }
-    Values { values, given, complete }
+    Values { values, given, complete, tables }
+}
+
+/// The error of a table parameter given something other than a path.
+pub(super) fn table_takes_path(pname: &str, span: Span) -> Diagnostic {
+    Diagnostic::new(Code::Syntax, span, format!("`{pname}` takes a quoted path to a CSV table"))
+        .with_label("expected a string")
+        .with_help(format!("write e.g. `{pname}=\"table.csv\"` (relative to the .tvl file's folder)"))
 }
 
 /// The alternatives of a schema against the parameters `given`: at most one
@@ -514,6 +538,7 @@ fn example_for(p: &ParamSchema) -> String {
         }
         ParamType::Integer => "4".into(),
         ParamType::Choice(c) => c.first().cloned().unwrap_or_default(),
+        ParamType::Table => "\"table.csv\"".into(),
     };
     format!("{}={v}", p.name)
 }

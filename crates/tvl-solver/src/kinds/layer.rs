@@ -9,7 +9,7 @@ use tvl_ir::schema::{
 };
 use tvl_ir::{Dimension, SpreadShape, Track};
 
-use super::{damping_params, sig, sources, units, Kind, Site, Static};
+use super::{Limits, damping_params, sig, sources, units, Kind, Site, Static};
 use crate::element::{damped, Frustum, Rod};
 use crate::error::SolveError;
 use crate::plan::Stamps;
@@ -235,5 +235,9 @@ impl Kind for LayerKind {
             ("damp".into(), d.damping),
             ("sublayers".into(), d.sublayers as f64),
         ]
+    }
+
+    fn limits(&self, _: &Layer) -> Limits {
+        Limits::default()
     }
 }

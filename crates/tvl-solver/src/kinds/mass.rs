@@ -3,7 +3,7 @@
 use tvl_ir::schema::{KindSchema, NeedsSpread, Origin, ParamSchema, Params, Rejection};
 use tvl_ir::{Dimension, Track};
 
-use super::{sig, sources, units, Kind, Site, Static};
+use super::{Limits, sig, sources, units, Kind, Site, Static};
 use crate::error::SolveError;
 use crate::plan::Stamps;
 use crate::spreading::Geometry;
@@ -66,5 +66,9 @@ impl Kind for MassKind {
 
     fn values_si(&self, d: &Mass) -> Vec<(String, f64)> {
         vec![("mass".into(), d.mass)]
+    }
+
+    fn limits(&self, _: &Mass) -> Limits {
+        Limits::default()
     }
 }

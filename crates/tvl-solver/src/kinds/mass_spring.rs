@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 use tvl_ir::schema::{Alternative, KindSchema, NeedsSpread, Origin, ParamSchema, Params, Rejection, RejectionKind};
 use tvl_ir::{Dimension, Track};
 
-use super::{damping_params, sig, sources, units, Kind, Site, Static};
+use super::{Limits, damping_params, sig, sources, units, Kind, Site, Static};
 use crate::element::{damped, Element};
 use crate::error::SolveError;
 use crate::plan::Stamps;
@@ -107,5 +107,9 @@ impl Kind for MassSpringKind {
 
     fn values_si(&self, d: &MassSpring) -> Vec<(String, f64)> {
         vec![("mass".into(), d.mass), ("k".into(), d.k), ("damp".into(), d.damping)]
+    }
+
+    fn limits(&self, _: &MassSpring) -> Limits {
+        Limits::default()
     }
 }

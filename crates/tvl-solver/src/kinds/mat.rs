@@ -7,7 +7,7 @@ use tvl_ir::schema::{Alternative, KindSchema, NeedsSpread, Origin, ParamSchema, 
 use tvl_ir::{Dimension, Track};
 
 use super::spring::Stiffness;
-use super::{damping_params, mass_above, sig, sources, units, Kind, Site, Static};
+use super::{Limits, damping_params, mass_above, sig, sources, units, Kind, Site, Static};
 use crate::element::{damped, Element};
 use crate::error::SolveError;
 use crate::plan::Stamps;
@@ -185,5 +185,9 @@ impl Kind for MatKind {
         });
         v.push(("damp".into(), d.damping));
         v
+    }
+
+    fn limits(&self, _: &Mat) -> Limits {
+        Limits::default()
     }
 }

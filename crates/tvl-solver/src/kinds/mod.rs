@@ -27,18 +27,20 @@ pub mod layer;
 pub mod mass;
 pub mod mass_spring;
 pub mod mat;
+pub mod measured;
 pub mod plugin;
 pub mod rock;
 pub mod spring;
 
 /// The kinds, in the order docs/language.md lists them. ONE line per kind.
-pub static TABLE: [&dyn DynKind; 7] = [
+pub static TABLE: [&dyn DynKind; 8] = [
     &Entry(mass::MassKind),
     &Entry(spring::SpringKind),
     &Entry(mass_spring::MassSpringKind),
     &Entry(mat::MatKind),
     &Entry(layer::LayerKind),
     &Entry(rock::RockKind),
+    &Entry(measured::MeasuredKind),
     &Entry(plugin::PluginKind),
 ];
 
@@ -142,6 +144,30 @@ pub enum Static {
     End,
 }
 
+/// What a component's data asks of the model around it, beyond its schema:
+/// the front end checks it at check time (a kind that reads a table learns
+/// these only from the table).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Limits {
+    /// The frequencies (Hz, inclusive) where its stiffness is defined: the
+    /// whole grid must lie inside.
+    pub frequencies: Option<(f64, f64)>,
+    /// It needs a `spread` before it (e.g. a stiffness per area).
+    pub needs_spread: bool,
+}
+
+/// The relative slack with which a grid frequency at the end of a kind's
+/// range counts as inside it (a grid's last point may differ from its
+/// written value in the last bits).
+pub const RANGE_SLACK: f64 = 1e-9;
+
+impl Limits {
+    /// Whether frequencies from `lo` to `hi` Hz lie inside the kind's range.
+    pub fn covers(&self, lo: f64, hi: f64) -> bool {
+        self.frequencies.is_none_or(|(a, b)| lo >= a * (1.0 - RANGE_SLACK) && hi <= b * (1.0 + RANGE_SLACK))
+    }
+}
+
 /// A component kind: everything about it in one place. `Data` is its checked
 /// data in the IR ([`ComponentKind::new`] of it), and its type is the kind's
 /// identity in the [`TABLE`].
@@ -175,6 +201,9 @@ pub trait Kind: Send + Sync + 'static {
 
     /// The checked values in SI for outputs: (name, value).
     fn values_si(&self, data: &Self::Data) -> Vec<(String, f64)>;
+
+    /// What the data asks of the model: a frequency range, a spread.
+    fn limits(&self, data: &Self::Data) -> Limits;
 }
 
 /// The object-safe face of a [`Kind`], made by [`Entry`]: the table's entries.
@@ -188,6 +217,7 @@ pub trait DynKind: Send + Sync {
     fn statics(&self, kind: &ComponentKind, site: &Site<'_>, geometry: Option<&Geometry>) -> Static;
     fn facts(&self, kind: &ComponentKind, site: &Site<'_>, track: &Track, geometry: Option<&Geometry>) -> Vec<String>;
     fn values_si(&self, kind: &ComponentKind) -> Vec<(String, f64)>;
+    fn limits(&self, kind: &ComponentKind) -> Limits;
 }
 
 /// The one adapter from a typed [`Kind`] to a table entry: it downcasts the
@@ -227,6 +257,9 @@ impl<K: Kind> DynKind for Entry<K> {
     }
     fn values_si(&self, kind: &ComponentKind) -> Vec<(String, f64)> {
         self.0.values_si(self.data(kind))
+    }
+    fn limits(&self, kind: &ComponentKind) -> Limits {
+        self.0.limits(self.data(kind))
     }
 }
 
@@ -326,6 +359,11 @@ pub fn facts(track: &Track, ci: usize, geometry: Option<&Geometry>) -> Vec<Strin
 /// The checked values of a component in SI, for outputs.
 pub fn values_si(kind: &ComponentKind) -> Vec<(String, f64)> {
     entry_of(kind).map_or_else(Vec::new, |e| e.values_si(kind))
+}
+
+/// What a component's data asks of the model (see [`Limits`]).
+pub fn limits(kind: &ComponentKind) -> Limits {
+    entry_of(kind).map_or_else(Limits::default, |e| e.limits(kind))
 }
 
 /// The mass that rides on a spring of stiffness `k` at component `ci`: every

@@ -9,7 +9,7 @@ use std::sync::Arc;
 use tvl_ir::schema::{KindSchema, Origin, Params, Rejection, RejectionKind};
 use tvl_ir::{External, Track};
 
-use super::{Kind, Site, Static};
+use super::{Limits, Kind, Site, Static};
 use crate::element::{Element, ExternalElement};
 use crate::error::SolveError;
 use crate::plan::Stamps;
@@ -68,5 +68,9 @@ impl Kind for PluginKind {
 
     fn values_si(&self, d: &External) -> Vec<(String, f64)> {
         d.values.iter().enumerate().map(|(i, v)| (format!("#{i}"), *v)).collect()
+    }
+
+    fn limits(&self, _: &External) -> Limits {
+        Limits::default()
     }
 }

@@ -7,7 +7,7 @@ use tvl_ir::schema::{
 };
 use tvl_ir::{Dimension, Track};
 
-use super::{sig, sources, units, Kind, Site, Static};
+use super::{Limits, sig, sources, units, Kind, Site, Static};
 use crate::error::SolveError;
 use crate::plan::{FloorSpec, Stamps};
 use crate::spreading::Geometry;
@@ -186,5 +186,9 @@ impl Kind for RockKind {
             v.push(("nu".into(), nu));
         }
         v
+    }
+
+    fn limits(&self, _: &Rock) -> Limits {
+        Limits::default()
     }
 }

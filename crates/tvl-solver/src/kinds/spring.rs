@@ -4,7 +4,7 @@
 use tvl_ir::schema::{Alternative, KindSchema, NeedsSpread, Origin, ParamSchema, Params, Rejection};
 use tvl_ir::{Dimension, Track};
 
-use super::{damping_params, sig, sources, units, Kind, Site, Static};
+use super::{Limits, damping_params, sig, sources, units, Kind, Site, Static};
 use crate::element::{damped, Element};
 use crate::error::SolveError;
 use crate::plan::Stamps;
@@ -121,5 +121,9 @@ impl Kind for SpringKind {
             Stiffness::PerArea(s) => ("s", s),
         };
         vec![(k.0.into(), k.1), ("damp".into(), d.damping)]
+    }
+
+    fn limits(&self, _: &Spring) -> Limits {
+        Limits::default()
     }
 }

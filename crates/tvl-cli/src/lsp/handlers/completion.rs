@@ -233,7 +233,7 @@ fn parameters(
                     })
                     .collect()
             }
-            ParamType::Integer => Vec::new(),
+            ParamType::Integer | ParamType::Table => Vec::new(),
         };
     }
     schema
@@ -287,6 +287,7 @@ fn type_line(p: &tvl_parser::registry::ParamSchema) -> String {
         }
         ParamType::Integer => "a whole number".into(),
         ParamType::Choice(w) => format!("one of {}", w.join(", ")),
+        ParamType::Table => "a quoted path to a CSV table".into(),
     }
 }
 

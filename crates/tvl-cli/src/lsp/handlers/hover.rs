@@ -178,6 +178,7 @@ fn type_text(p: &ParamSchema) -> String {
         ParamType::Choice(words) => {
             format!("one of {}", words.iter().map(|w| format!("`{w}`")).collect::<Vec<_>>().join(", "))
         }
+        ParamType::Table => "a quoted path to a CSV table".into(),
     }
 }
 
@@ -185,7 +186,7 @@ fn requirement(schema: &KindSchema, p: &ParamSchema) -> String {
     if let Some(d) = p.default {
         return match &p.ty {
             ParamType::Choice(words) => format!("default `{}`", words.get(d as usize).map_or("?", String::as_str)),
-            ParamType::Integer => format!("default {d}"),
+            ParamType::Integer | ParamType::Table => format!("default {d}"),
             ParamType::Quantity(dim) => format!("default {}", format_value(d, Some(*dim))),
         };
     }
@@ -230,7 +231,7 @@ fn param_hover(schema: &KindSchema, token: &str) -> Option<String> {
             ParamType::Integer => {
                 let _ = writeln!(s, "\nhere: `{v}`");
             }
-            ParamType::Choice(_) => {
+            ParamType::Choice(_) | ParamType::Table => {
                 let _ = writeln!(s, "\nhere: `{v}`");
             }
         }
