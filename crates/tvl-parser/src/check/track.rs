@@ -416,12 +416,8 @@ impl<'a> Block<'a> {
         for ((c, _, _), (v, schema, at)) in self.components.iter().zip(&self.comp_values) {
             let limits = tvl_solver::kinds::limits(&c.kind);
             let Some((a, z)) = limits.frequencies.filter(|_| !limits.covers(lo, hi)) else { continue };
-            let span = schema
-                .params
-                .iter()
-                .position(|p| p.ty == ParamType::Table)
-                .and_then(|i| v.given[i])
-                .unwrap_or(*at);
+            let span =
+                schema.params.iter().position(|p| p.ty == ParamType::Table).and_then(|i| v.given[i]).unwrap_or(*at);
             let n = |x: f64| super::short(x);
             let mut extend = Vec::new();
             if lo < a * (1.0 - tvl_solver::kinds::RANGE_SLACK) {

@@ -9,7 +9,7 @@ use tvl_ir::schema::{
 };
 use tvl_ir::{Dimension, SpreadShape, Track};
 
-use super::{Limits, damping_params, sig, sources, units, Kind, Site, Static};
+use super::{damping_params, sig, sources, units, Kind, Limits, Site, Static};
 use crate::element::{damped, Frustum, Rod};
 use crate::error::SolveError;
 use crate::plan::Stamps;

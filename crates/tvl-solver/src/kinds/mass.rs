@@ -3,7 +3,7 @@
 use tvl_ir::schema::{KindSchema, NeedsSpread, Origin, ParamSchema, Params, Rejection};
 use tvl_ir::{Dimension, Track};
 
-use super::{Limits, sig, sources, units, Kind, Site, Static};
+use super::{sig, sources, units, Kind, Limits, Site, Static};
 use crate::error::SolveError;
 use crate::plan::Stamps;
 use crate::spreading::Geometry;

@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 use tvl_ir::schema::{Alternative, KindSchema, NeedsSpread, Origin, ParamSchema, Params, Rejection, RejectionKind};
 use tvl_ir::{Dimension, Track};
 
-use super::{Limits, damping_params, sig, sources, units, Kind, Site, Static};
+use super::{damping_params, sig, sources, units, Kind, Limits, Site, Static};
 use crate::element::{damped, Element};
 use crate::error::SolveError;
 use crate::plan::Stamps;

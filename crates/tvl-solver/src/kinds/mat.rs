@@ -7,7 +7,7 @@ use tvl_ir::schema::{Alternative, KindSchema, NeedsSpread, Origin, ParamSchema, 
 use tvl_ir::{Dimension, Track};
 
 use super::spring::Stiffness;
-use super::{Limits, damping_params, mass_above, sig, sources, units, Kind, Site, Static};
+use super::{damping_params, mass_above, sig, sources, units, Kind, Limits, Site, Static};
 use crate::element::{damped, Element};
 use crate::error::SolveError;
 use crate::plan::Stamps;

@@ -296,11 +296,7 @@ impl Kind for MeasuredKind {
             _ => {
                 return Err(reject(
                     RejectionKind::MissingParam,
-                    format!(
-                        "{}: the header must be {LAYOUTS}, found `{}`",
-                        at(t, t.header_line),
-                        t.columns.join(",")
-                    ),
+                    format!("{}: the header must be {LAYOUTS}, found `{}`", at(t, t.header_line), t.columns.join(",")),
                     "bad header",
                     "start the table with a header line naming its columns, e.g. `frequency,stiffness,loss`",
                 ))
@@ -311,7 +307,10 @@ impl Kind for MeasuredKind {
             return Err(Rejection {
                 parameter: Some("stiffness"),
                 error: RejectionKind::ConflictingParams,
-                message: format!("`stiffness=magnitude` does not apply to the `frequency,real,imag` layout of `{}`", t.file),
+                message: format!(
+                    "`stiffness=magnitude` does not apply to the `frequency,real,imag` layout of `{}`",
+                    t.file
+                ),
                 label: "not with real and imaginary parts".into(),
                 help: "real and imaginary parts are k′ and k″ already: remove `stiffness=magnitude`".into(),
                 found: None,
@@ -340,11 +339,8 @@ impl Kind for MeasuredKind {
 
     /// A bed modulus is multiplied by the area at the element's mid-thickness.
     fn stamp(&self, d: &Measured, site: &Site<'_>, plan: &mut Stamps) -> Result<(), SolveError> {
-        let area = if d.per_area {
-            site.area_below_top(0.5 * d.thickness).ok_or_else(|| site.needs_spread())?
-        } else {
-            1.0
-        };
+        let area =
+            if d.per_area { site.area_below_top(0.5 * d.thickness).ok_or_else(|| site.needs_spread())? } else { 1.0 };
         plan.element(site.node, Element::Function(Arc::new(MeasuredElement { table: Arc::new(d.clone()), area })));
         Ok(())
     }

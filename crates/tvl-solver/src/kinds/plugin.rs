@@ -9,7 +9,7 @@ use std::sync::Arc;
 use tvl_ir::schema::{KindSchema, Origin, Params, Rejection, RejectionKind};
 use tvl_ir::{External, Track};
 
-use super::{Limits, Kind, Site, Static};
+use super::{Kind, Limits, Site, Static};
 use crate::element::{Element, ExternalElement};
 use crate::error::SolveError;
 use crate::plan::Stamps;

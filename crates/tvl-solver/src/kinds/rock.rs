@@ -7,7 +7,7 @@ use tvl_ir::schema::{
 };
 use tvl_ir::{Dimension, Track};
 
-use super::{Limits, sig, sources, units, Kind, Site, Static};
+use super::{sig, sources, units, Kind, Limits, Site, Static};
 use crate::error::SolveError;
 use crate::plan::{FloorSpec, Stamps};
 use crate::spreading::Geometry;

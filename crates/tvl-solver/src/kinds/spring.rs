@@ -4,7 +4,7 @@
 use tvl_ir::schema::{Alternative, KindSchema, NeedsSpread, Origin, ParamSchema, Params, Rejection};
 use tvl_ir::{Dimension, Track};
 
-use super::{Limits, damping_params, sig, sources, units, Kind, Site, Static};
+use super::{damping_params, sig, sources, units, Kind, Limits, Site, Static};
 use crate::element::{damped, Element};
 use crate::error::SolveError;
 use crate::plan::Stamps;
