@@ -20,8 +20,8 @@ fn every_builtin_parameter_has_a_typical_range_holding_its_default() {
     let mut n = 0;
     for k in schemas() {
         for p in &k.params {
-            if matches!(p.ty, ParamType::Choice(_)) {
-                assert!(p.typical.is_none(), "{}.{}: a word has no range", k.name, p.name);
+            if matches!(p.ty, ParamType::Choice(_) | ParamType::Table) {
+                assert!(p.typical.is_none(), "{}.{}: a word or a table has no range", k.name, p.name);
                 continue;
             }
             let t = p.typical.as_ref().unwrap_or_else(|| panic!("{}.{} has no typical range", k.name, p.name));

@@ -15,7 +15,7 @@ use tvl_ir::schema::{
 };
 use tvl_ir::{Dimension, Track};
 
-use super::{sig, Kind, Limits, Site, Static, RANGE_SLACK};
+use super::{sig, sources, units, Kind, Limits, Site, Static, RANGE_SLACK};
 use crate::element::{DynamicStiffness, Element, ElementError, FrequencyFunction};
 use crate::error::SolveError;
 use crate::plan::Stamps;
@@ -263,7 +263,8 @@ impl Kind for MeasuredKind {
                 ),
                 ParamSchema::q("thickness", Dimension::LENGTH, "construction height (depth advances through it)")
                     .default(0.0)
-                    .non_negative(),
+                    .non_negative()
+                    .typical(0.0, 200.0, "mm", units::MM, sources::MATS),
                 ParamSchema::new(
                     "stiffness",
                     ParamType::Choice(vec!["storage".into(), "magnitude".into()]),
