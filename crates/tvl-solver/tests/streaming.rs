@@ -3,19 +3,21 @@
 
 use std::path::Path;
 
-use tvl_parser::{check, Plugins, Registry};
+use tvl_parser::{check_in, Plugins, Registry};
 use tvl_solver::{solve_model_bands, solve_model_floor, SolveOptions};
 
 #[test]
 fn streaming_bands_equal_the_full_solve() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
     let mut n = 0;
-    for entry in std::fs::read_dir(dir).unwrap() {
+    for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_none_or(|e| e != "tvl") {
             continue;
         }
-        let c = check(&std::fs::read_to_string(&path).unwrap(), &Registry::builtin(), Plugins::Unsupported);
+        // Read in the examples' folder: an example may read a data file.
+        let c =
+            check_in(&std::fs::read_to_string(&path).unwrap(), &Registry::builtin(), Plugins::Unsupported, Some(&dir));
         let Some(model) = c.model else { continue };
         let full = solve_model_floor(&model, SolveOptions::threads(1)).unwrap();
         for threads in [1, 2] {
