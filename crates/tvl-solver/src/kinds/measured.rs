@@ -170,7 +170,7 @@ fn rows(t: &DataTable, real_imag: bool, magnitude: bool) -> Result<(Measured, bo
     for r in &t.rows {
         let line = r.line;
         let f = frequency(t, line, r.cells[0])?;
-        if !(f > 0.0) {
+        if f.is_nan() || f <= 0.0 {
             return Err(reject(
                 RejectionKind::Range,
                 format!("{}: the frequency must be above 0 Hz", at(t, line)),
@@ -195,7 +195,7 @@ fn rows(t: &DataTable, real_imag: bool, magnitude: bool) -> Result<(Measured, bo
             if per_area2 != per_area {
                 return Err(mixed(t, line));
             }
-            if !(k1 > 0.0) {
+            if k1.is_nan() || k1 <= 0.0 {
                 return Err(reject(
                     RejectionKind::Range,
                     format!("{}: the real part (storage stiffness) must be above 0", at(t, line)),
@@ -207,7 +207,7 @@ fn rows(t: &DataTable, real_imag: bool, magnitude: bool) -> Result<(Measured, bo
         } else {
             (k1, loss(t, line, r.cells[2])?)
         };
-        if !(k > 0.0) {
+        if k.is_nan() || k <= 0.0 {
             return Err(reject(
                 RejectionKind::Range,
                 format!("{}: the stiffness must be above 0", at(t, line)),
@@ -215,7 +215,7 @@ fn rows(t: &DataTable, real_imag: bool, magnitude: bool) -> Result<(Measured, bo
                 "a pad's stiffness is positive",
             ));
         }
-        if !(eta >= 0.0) {
+        if eta.is_nan() || eta < 0.0 {
             return Err(reject(
                 RejectionKind::Range,
                 format!("{}: the loss factor must be 0 or more, found {}", at(t, line), sig(eta)),
