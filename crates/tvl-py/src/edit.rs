@@ -105,6 +105,8 @@ fn edits_for(
         ));
     };
     let written = match (value, &p.ty) {
+        // A data table is a quoted path (`file="pad.csv"`).
+        (NewValue::Text(t), ParamType::Table) if !t.starts_with('"') => format!("\"{t}\""),
         (NewValue::Text(t), _) => t.clone(),
         (NewValue::Number(v), _) if !v.is_finite() => {
             return Err(format!("`{key}`: {v} is not a finite number"));
@@ -118,6 +120,9 @@ fn edits_for(
         }
         (NewValue::Number(v), ParamType::Choice(words)) => {
             return Err(format!("`{key}`: `{param}` is one of the words {}, not the number {v}", words.join(", ")));
+        }
+        (NewValue::Number(v), ParamType::Table) => {
+            return Err(format!("`{key}`: `{param}` is a data file (a path such as \"pad.csv\"), not the number {v}"));
         }
     };
     let option = format!("{param}={written}");
