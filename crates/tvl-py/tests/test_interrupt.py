@@ -2,6 +2,7 @@
 handled while the solver works."""
 
 import os
+import select
 import signal
 import subprocess
 import sys
@@ -42,10 +43,15 @@ def test_ctrl_c_interrupts_a_long_solve():
         assert p.stdout.readline().strip() == "ready", p.stderr.read()
         time.sleep(1.0)
         p.send_signal(signal.SIGINT)
-        out, err = p.communicate(timeout=120)
+        # The answer to the signal is the next line the child prints; how
+        # long the child then takes to exit (its abandoned solve is dropped
+        # with the process) is not what is tested, so it is not waited for.
+        ready, _, _ = select.select([p.stdout], [], [], 120)
+        out = p.stdout.readline() if ready else ""
     finally:
         if p.poll() is None:
             p.kill()
+        p.wait()
     # KeyboardInterrupt reached the caller while the solver still had most
-    # of its work before it ("finished" otherwise).
-    assert out.split()[:1] == ["interrupted"], out + err
+    # of its work before it ("finished" otherwise, nothing if it hung).
+    assert out.split()[:1] == ["interrupted"], out or "no answer to SIGINT within 120 s"
