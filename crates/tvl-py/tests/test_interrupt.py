@@ -11,7 +11,10 @@ import time
 import pytest
 
 CHILD = r"""
-import sys, time, tvl
+import signal, sys, time, tvl
+# Python's own Ctrl-C handler, also when this test runs in the background
+# of a non-interactive shell (which starts its children with SIGINT ignored).
+signal.signal(signal.SIGINT, signal.default_int_handler)
 # About 3e9 element-frequencies: tens of seconds on two cores.
 text = '''frequency 10Hz..500Hz points=1000000
 track t {
