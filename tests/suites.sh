@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# Every test, the README's test command: cargo's, then the suites outside
-# cargo — the VS Code grammar, the independent NumPy reference, the Python
-# package (built in a fresh virtual environment, its pytest suite).
+# The suites outside cargo, run by the README's test command after
+# `cargo test --workspace`: the VS Code grammar, the independent NumPy
+# reference, the Python package (built in a fresh virtual environment, its
+# pytest suite).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo test --workspace
 # The VS Code extension's TextMate grammar, tokenized by a real TextMate engine.
 bash editors/vscode/test/run.sh
 # An independent implementation of the model of docs/model.md (numpy, dense solves) against tvl solve's JSON.
