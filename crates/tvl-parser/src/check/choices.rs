@@ -2,7 +2,7 @@
 //! a design search may pick among (docs/language.md, "cost", "choose").
 
 use super::kind::build_kind;
-use super::track::{layer_thick_enough, unknown_component};
+use super::track::{component_index, layer_thick_enough};
 use super::{check_range, closest, eval_value, list, validate, Cx};
 use crate::diagnostic::{Code, Diagnostic, Span};
 use crate::ir;
@@ -34,13 +34,7 @@ pub(super) fn lower_costs(blocks: &[&TrackBlock], tracks: Option<&[ir::Track]>, 
             seen.push((target.text.clone(), target.span));
             let Some(tracks) = tracks else { continue };
             let track = &tracks[ti];
-            let Some(ci) = track.components.iter().position(|c| c.name == target.text) else {
-                cx.push(unknown_component(
-                    &track.name,
-                    target,
-                    track.components.iter().map(|c| c.name.as_str()),
-                    || "name a component of this track".to_string(),
-                ));
+            let Some(ci) = component_index(track, target, || "name a component of this track".to_string(), cx) else {
                 continue;
             };
             if !v.complete {

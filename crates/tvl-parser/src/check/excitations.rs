@@ -5,7 +5,7 @@
 
 use super::data_files::{banded, from_file};
 use super::grid::band_of;
-use super::track::unknown_component;
+use super::track::component_index;
 use super::{closest, eval_quantity, list, short, validate, Cx, SpanTextHint as _};
 use crate::diagnostic::{Code, Diagnostic, Span};
 use crate::ir::{self, Bands};
@@ -364,13 +364,9 @@ pub(super) fn lower_excitations(
             cx.diags.extend(pending.into_iter().map(|p| p.1));
             let Some(tracks) = tracks else { continue };
             let track = &tracks[ti];
-            let Some(ci) = track.components.iter().position(|c| c.name == target.text) else {
-                cx.push(unknown_component(
-                    &track.name,
-                    target,
-                    track.components.iter().map(|c| c.name.as_str()),
-                    || "name the component the track's `load` acts on".to_string(),
-                ));
+            let Some(ci) =
+                component_index(track, target, || "name the component the track's `load` acts on".to_string(), cx)
+            else {
                 continue;
             };
             let loads: Vec<usize> =

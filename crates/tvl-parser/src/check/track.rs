@@ -34,6 +34,21 @@ pub(super) fn unknown_component<'a>(
         .with_help(help)
 }
 
+/// The index of the component `target` names in a lowered track, or `None`
+/// with the [`unknown_component`] error pushed.
+pub(super) fn component_index(
+    track: &ir::Track,
+    target: &Ident,
+    fallback: impl FnOnce() -> String,
+    cx: &mut Cx,
+) -> Option<usize> {
+    let found = track.components.iter().position(|c| c.name == target.text);
+    if found.is_none() {
+        cx.push(unknown_component(&track.name, target, track.components.iter().map(|c| c.name.as_str()), fallback));
+    }
+    found
+}
+
 /// Lower one track block: its statements, then its structure, size, nodes
 /// and loads, then its sweeps. `None` when it has errors (reported).
 pub(super) fn lower_track(
