@@ -1,7 +1,15 @@
 //! The shared-elimination design search against each design solved alone
 //! through the ordinary plan ([`tvl_solver::search::direct`]), on random
 //! chains, alternatives and floors: every design's floor force and velocity
-//! agree to 1e-12 (relative to the spectrum's largest value).
+//! agree to 1e-11 (relative to the spectrum's largest value).
+//!
+//! Not bit for bit: the search condenses the chain below the last choice
+//! bottom-up, once per alternative, where the ordinary solver eliminates it
+//! top-down, and on a stiff element over a soft one (a 10^10 N/m spring on a
+//! 5 MN/m³ mat) both carry the rounding of the stamped entries, ε times the
+//! stiffness contrast, differently. The largest difference seen so far is
+//! printed (`PROPTEST_CASES=3000 cargo test -p tvl-solver --test search --
+//! --nocapture`); docs/performance.md quotes it.
 
 mod common;
 
@@ -12,6 +20,9 @@ use proptest::prelude::*;
 use tvl_parser::ir::{Component, ComponentKind, Grid, Track};
 use tvl_solver::search::{self, Slot, Space};
 use tvl_solver::Floor;
+
+/// The largest relative difference of any design so far.
+static LARGEST: Mutex<f64> = Mutex::new(0.0);
 
 /// One component of a random chain: a kind and its alternatives.
 #[derive(Debug, Clone)]
@@ -37,11 +48,12 @@ fn below_spread() -> impl Strategy<Value = Part> {
     prop::collection::vec(one, 1..4).prop_map(|kinds| Part { kinds })
 }
 
-fn chain() -> impl Strategy<Value = (Vec<Part>, bool, bool, Vec<bool>)> {
-    (prop::collection::vec(below_spread(), 1..6), any::<bool>(), any::<bool>(), prop::collection::vec(any::<bool>(), 8))
+/// The floor under the chain: 0 rigid (the paper's), 1 a dashpot, 2 Wolf's cone.
+fn chain() -> impl Strategy<Value = (Vec<Part>, u8, bool, Vec<bool>)> {
+    (prop::collection::vec(below_spread(), 1..6), 0u8..3, any::<bool>(), prop::collection::vec(any::<bool>(), 8))
 }
 
-fn build(parts: &[Part], dashpot: bool, cone: bool) -> Track {
+fn build(parts: &[Part], floor: u8, cone: bool) -> Track {
     let mut b = TrackBuilder::new("t")
         .add("wagon", mass_spring(20_000.0, 8e6, 0.1))
         .add("axle", mass_spring(1_200.0, 5e8, 0.1))
@@ -50,7 +62,11 @@ fn build(parts: &[Part], dashpot: bool, cone: bool) -> Track {
     for (i, p) in parts.iter().enumerate() {
         b = b.add(&format!("c{i}"), p.kinds[0].clone());
     }
-    let floor = if dashpot { rock_dashpot(2700.0, 5000.0) } else { rock(2700.0, 5000.0) };
+    let floor = match floor {
+        0 => rock(2700.0, 5000.0),
+        1 => rock_dashpot(2700.0, 5000.0),
+        _ => rock_cone(2700.0, 5000.0, 0.25),
+    };
     let mut t = b.add("floor", floor).load("axle", 1000.0).build();
     t.grid = Grid::default();
     t
@@ -83,8 +99,8 @@ fn max_rel(a: &[Floor], b: &[Floor]) -> f64 {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
     #[test]
-    fn shared_equals_design_by_design((parts, dashpot, cone, chosen) in chain(), alt in prop::collection::vec(below_spread(), 6), sleeper in any::<bool>()) {
-        let track = build(&parts, dashpot, cone);
+    fn shared_equals_design_by_design((parts, floor, cone, chosen) in chain(), alt in prop::collection::vec(below_spread(), 6), sleeper in any::<bool>()) {
+        let track = build(&parts, floor, cone);
         let first = 3; // wagon, axle, sleeper, then the parts
         let mut slots = Vec::new();
         for (i, p) in parts.iter().enumerate() {
@@ -128,7 +144,13 @@ proptest! {
         for (p, floor) in &seen {
             let alone = search::direct(&space, p, &hz).unwrap();
             let r = max_rel(floor, &alone);
-            prop_assert!(r < 1e-12, "design {:?}: {}", p, r);
+            let mut largest = LARGEST.lock().unwrap();
+            if r > *largest {
+                *largest = r;
+                eprintln!("largest difference so far: {r:.2e}");
+            }
+            drop(largest);
+            prop_assert!(r < 1e-11, "design {:?}: {}", p, r);
         }
         // Design 0 is the track as written.
         let written = search::direct(&space, &picks(&counts, 0), &hz).unwrap();

@@ -11,10 +11,13 @@
 //! frequency, one state of four complex numbers per frequency and level).
 //! A segment's stamped rows depend only on its own alternative and on the
 //! depth of its top (the load spreading), so they are computed once per
-//! distinct (segment, alternative, depth) and cached; the cost of a search
-//! grows with the distinct parts and with the rows of the last segment per
-//! design, not with designs × elements. Subtrees are searched in parallel on
-//! rayon's pool; nothing is allocated per design.
+//! distinct (segment, alternative, depth) and cached. The last segment (the
+//! last chosen component and the fixed chain below it down to the floor) is
+//! shared from below as well: its rows under its top are condensed onto its
+//! top row once per alternative and depth ([`Condensed`]), so a design costs
+//! one elimination step per frequency and its scoring. The cost of a search
+//! thus grows with the distinct parts, not with designs × elements. Subtrees
+//! are searched in parallel on rayon's pool; nothing is allocated per design.
 //!
 //! [`direct`] solves one design through the ordinary [`Plan`]: the
 //! design-by-design path that the shared one is tested against.
@@ -176,16 +179,23 @@ impl Space {
         for (j, s) in self.slots.iter().enumerate() {
             nodes *= s.alternatives.len() as f64;
             let end = self.slots.get(j + 1).map_or(self.base.components.len(), |n| n.component);
-            let rows: usize = (s.component..end)
-                .map(|c| {
-                    if c == s.component {
-                        s.alternatives.iter().map(|a| a.kind.added_nodes()).max().unwrap_or(0)
-                    } else {
-                        self.base.components[c].kind.added_nodes()
-                    }
-                })
-                .sum::<usize>()
-                .max(1);
+            let rows: usize = if j + 1 == self.slots.len() {
+                // The last segment is condensed once per alternative (and
+                // depth): per design, one row (an upper bound: a segment whose
+                // rows below its top are singular alone is eliminated row by row).
+                1
+            } else {
+                (s.component..end)
+                    .map(|c| {
+                        if c == s.component {
+                            s.alternatives.iter().map(|a| a.kind.added_nodes()).max().unwrap_or(0)
+                        } else {
+                            self.base.components[c].kind.added_nodes()
+                        }
+                    })
+                    .sum::<usize>()
+                    .max(1)
+            };
             total += nodes * rows as f64;
         }
         // Scoring a design reads every frequency once more.
@@ -239,7 +249,29 @@ struct SegValues {
     loads: Vec<Complex64>,
     /// The floor, for the last segment.
     floor: Option<FloorData>,
+    /// For the last segment, the chain below its top row condensed onto it,
+    /// per frequency: what every design ending in this segment shares.
+    condensed: Option<Vec<Condensed>>,
     bytes: usize,
+}
+
+/// The last segment below its top row, condensed onto that row at one
+/// frequency. With the rows below the top as `B` (the floor term included;
+/// without the rock row on a rigid floor), the coupling `o` between the top
+/// row and the next, the loads `f` below the top and `e` the first unit
+/// vector: the top row's equation becomes `(carry + z) u₀ = g` (plus the
+/// coupling above), where `z = d₀ − o² (B⁻¹e)₀` and `g = load₀ − o (B⁻¹f)₀`,
+/// and the floor's unknown (the rock row's displacement, or on a rigid floor
+/// the row above the rock) is `a + b u₀`, with `a = (B⁻¹f)_last` and
+/// `b = −o (B⁻¹e)_last`.
+#[derive(Debug, Clone, Copy)]
+struct Condensed {
+    z: Complex64,
+    g: Complex64,
+    a: Complex64,
+    b: Complex64,
+    /// On a rigid floor, the coupling between the floor's unknown and the rock row.
+    rock_off: Complex64,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -337,14 +369,17 @@ impl<'a> Worker<'a> {
             let (before, after) = self.states.split_at_mut(j + 1);
             let last = j + 1 == levels;
             let rigid = seg.floor.is_some_and(|f| f.coupling == Coupling::Rigid);
-            let ok = advance(&before[j], &mut after[0], &seg, rigid);
+            let ok = match (&seg.condensed, last) {
+                (Some(c), true) => finish_condensed(&before[j], &seg, c, self.omega, &mut self.floor),
+                _ => {
+                    advance(&before[j], &mut after[0], &seg, rigid)
+                        && (!last || finish(&after[0], &seg, self.omega, &mut self.floor))
+                }
+            };
             if !ok {
                 return Err((self.picks.clone(), None));
             }
             if last {
-                if !finish(&after[0], &seg, self.omega, &mut self.floor) {
-                    return Err((self.picks.clone(), None));
-                }
                 for (k, g) in self.space.given.iter().enumerate() {
                     if let Some(i) = g {
                         self.given[*i] = self.picks[k];
@@ -460,12 +495,111 @@ fn stamp_segment(track: &Track, space: &Space, j: usize, omega: &[f64], hz: &[f6
     } else {
         None
     };
+    let condensed = match floor {
+        Some(fl) => condense(&diag, &off, &loads, rows, f, fl.coupling == Coupling::Rigid),
+        None => None,
+    };
     let check: f64 = diag.iter().chain(off.iter()).map(|k| k.re + k.im).sum();
     if !check.is_finite() {
         return Err(SolveError::Overflow { track: name(), frequency_hz: hz[0], source: track.components[c0].source });
     }
-    let bytes = (diag.len() + off.len() + loads.len()) * 16 + 128;
-    Ok(SegValues { rows, diag, off, loads, floor, bytes })
+    let bytes = (diag.len() + off.len() + loads.len() + condensed.as_ref().map_or(0, |c| 5 * c.len())) * 16 + 128;
+    Ok(SegValues { rows, diag, off, loads, floor, condensed, bytes })
+}
+
+/// The last segment's rows below its top condensed onto the top row at each
+/// of `f` frequencies ([`Condensed`]), by the pivoted elimination of
+/// [`tridiagonal::solve`]. `None` where there is nothing to condense the
+/// ordinary way does not do as well (a rigid floor directly under the top
+/// row's segment of one row), or where the rows below the top are singular on
+/// their own (the design's whole matrix may not be): those designs are
+/// eliminated row by row.
+fn condense(
+    diag: &[Complex64],
+    off: &[Complex64],
+    loads: &[Complex64],
+    rows: usize,
+    f: usize,
+    rigid: bool,
+) -> Option<Vec<Condensed>> {
+    // The rows solved for: all, or all but the rock row on a rigid floor.
+    let end = if rigid { rows.checked_sub(1)? } else { rows };
+    if end == 0 {
+        return None;
+    }
+    let width = rows + 1;
+    let nb = end - 1;
+    let mut lu = tridiagonal::LuWork::new(nb);
+    let mut xf = vec![ZERO; nb];
+    let mut xe = vec![ZERO; nb];
+    let mut out = Vec::with_capacity(f);
+    for k in 0..f {
+        let d = &diag[k * width..(k + 1) * width];
+        let o = &off[k * rows..(k + 1) * rows];
+        let rock_off = if rigid { o[end - 1] } else { ZERO };
+        if nb == 0 {
+            out.push(Condensed { z: d[0], g: loads[0], a: ZERO, b: Complex64::new(1.0, 0.0), rock_off });
+            continue;
+        }
+        xf.copy_from_slice(&loads[1..end]);
+        tridiagonal::solve(&d[1..end], &o[1..end], &mut xf, &mut lu).ok()?;
+        xe.fill(ZERO);
+        xe[0] = Complex64::new(1.0, 0.0);
+        tridiagonal::solve(&d[1..end], &o[1..end], &mut xe, &mut lu).ok()?;
+        let c = Condensed {
+            z: d[0] - o[0] * o[0] * xe[0],
+            g: loads[0] - o[0] * xf[0],
+            a: xf[nb - 1],
+            b: -(o[0] * xe[nb - 1]),
+            rock_off,
+        };
+        if !(c.z.re + c.z.im + c.g.re + c.g.im + c.a.re + c.a.im + c.b.re + c.b.im).is_finite() {
+            return None;
+        }
+        out.push(c);
+    }
+    Some(out)
+}
+
+/// The floor quantities of a design whose last segment is condensed, from the
+/// state above that segment, at every frequency. False on a zero pivot or an
+/// overflow.
+fn finish_condensed(from: &[State], seg: &SegValues, cond: &[Condensed], omega: &[f64], out: &mut [Floor]) -> bool {
+    let Some(fl) = seg.floor else { return false };
+    for (((st, c), &w), o) in from.iter().zip(cond).zip(omega).zip(out.iter_mut()) {
+        let diag = st.carry + c.z;
+        let u0 = if st.started {
+            match tridiagonal::step(0, st.cur, (st.off, diag, ZERO, c.g)) {
+                Ok((_, next)) if next.0 != ZERO => next.2 * recip(next.0),
+                _ => return false,
+            }
+        } else if diag != ZERO {
+            c.g * recip(diag)
+        } else {
+            return false;
+        };
+        let u = c.a + c.b * u0;
+        *o = match fl.coupling {
+            Coupling::Rigid => {
+                let force = fl.rock_load - c.rock_off * u;
+                let velocity = force / fl.rock_impedance;
+                Floor { force, velocity, acceleration: I * w * velocity }
+            }
+            Coupling::Dashpot => {
+                let velocity = I * w * u;
+                Floor { force: fl.rock_impedance * velocity, velocity, acceleration: I * w * velocity }
+            }
+            Coupling::Cone { .. } => {
+                let s = fl.cone.map_or(ZERO, |c| c.at(w));
+                let velocity = I * w * u;
+                Floor { force: s * u, velocity, acceleration: I * w * velocity }
+            }
+        };
+        if !(o.force.re + o.force.im + o.velocity.re + o.velocity.im).is_finite() {
+            return false;
+        }
+    }
+    true
 }
 
 /// Eliminates a segment's rows at every frequency: `from` → `to`. On a rigid

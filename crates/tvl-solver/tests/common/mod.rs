@@ -48,6 +48,11 @@ pub fn rock_dashpot(rho: f64, cp: f64) -> ComponentKind {
     ComponentKind::new(Rock { rho, cp, coupling: Coupling::Dashpot })
 }
 
+#[allow(dead_code)]
+pub fn rock_cone(rho: f64, cp: f64, nu: f64) -> ComponentKind {
+    ComponentKind::new(Rock { rho, cp, coupling: Coupling::Cone { nu } })
+}
+
 /// Builds a [`Track`] top to bottom, naming nodes as the parser does.
 #[derive(Debug, Clone)]
 pub struct TrackBuilder {
