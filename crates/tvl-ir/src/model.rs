@@ -61,6 +61,54 @@ pub struct Choice {
     /// (`choose mat.s 10MN/m3 per_m=180 …`): the `cost` statement written
     /// with each value.
     pub prices: Option<Prices>,
+    /// For a continuous choice (`choose fill.thickness 0.4m..2.0m tol=1mm`):
+    /// the range searched; `values` and `values_text` then hold its two ends
+    /// (and `prices`, when the range carries a price, that price per end).
+    pub range: Option<ChoiceRange>,
+}
+
+/// The range of a continuous choice, in SI, and how a value in it is written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChoiceRange {
+    pub lo: f64,
+    pub hi: f64,
+    /// The tolerance of the answer (`tol=…`, by default a thousandth of the
+    /// range), in SI: the search brackets the answer this closely.
+    pub tol: f64,
+    /// The unit a value is written in (the lower end's, e.g. `m`; empty for a
+    /// bare number) and its size in SI (1 for `m`, 1e-3 for `mm`).
+    pub unit: String,
+    pub unit_si: f64,
+    /// Decimals a value is written with in `unit`: one more than the tolerance
+    /// needs, so that a written value is within a twentieth of `tol` of the
+    /// one meant.
+    pub decimals: usize,
+}
+
+impl ChoiceRange {
+    /// `x` (SI) as the range writes it: rounded to [`Self::decimals`] in its
+    /// unit, without trailing zeros (`1.2345m`, `0.4m`).
+    pub fn text(&self, x: f64) -> String {
+        let mut s = format!("{:.*}", self.decimals, x / self.unit_si);
+        if s.contains('.') {
+            while s.ends_with('0') {
+                s.pop();
+            }
+            if s.ends_with('.') {
+                s.pop();
+            }
+        }
+        if s == "-0" {
+            s = "0".into();
+        }
+        format!("{s}{}", self.unit)
+    }
+
+    /// `x` (SI) rounded the way [`Self::text`] writes it, in SI.
+    pub fn rounded(&self, x: f64) -> f64 {
+        let scale = 10f64.powi(self.decimals as i32);
+        (x / self.unit_si * scale).round() / scale * self.unit_si
+    }
 }
 
 /// The `cost` statement each value of a parameter choice writes.

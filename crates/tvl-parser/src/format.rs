@@ -413,8 +413,16 @@ impl<'s> Formatter<'s> {
                 v.extend(values.iter().map(|b| format!("{}={}", quantity_text(&b.band), quantity_text(&b.value))));
                 v
             }
-            StmtKind::Choose { component, param, values, prices, stray } => {
+            StmtKind::Choose { component, param, values, prices, stray, range } => {
                 let mut v = vec![kw.clone(), format!("{}.{}", component.text, param.text)];
+                if let Some((r, opts)) = range {
+                    v.push(range_text(r));
+                    v.extend(opts.iter().filter(|o| o.key.text == "tol").map(opt_text));
+                    v.extend(ordered(
+                        &opts.iter().filter(|o| o.key.text != "tol").cloned().collect::<Vec<_>>(),
+                        Some(&crate::registry::cost_schema()),
+                    ));
+                }
                 v.extend(ordered(stray, Some(&crate::registry::cost_schema())));
                 for (x, price) in values.iter().zip(prices) {
                     v.push(match x {

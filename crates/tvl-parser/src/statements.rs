@@ -347,13 +347,21 @@ statements! {
     Choose {
         keyword: "choose",
         scope: Scope::Track,
-        usage: "choose COMPONENT.PARAM V1 V2 … | choose COMPONENT as KIND key=value … [cost key=value …]",
+        usage: "choose COMPONENT.PARAM V1 V2 … | choose COMPONENT.PARAM FROM..TO [tol=…] | choose COMPONENT as KIND \
+                key=value … [cost key=value …]",
         summary: "alternatives for a parameter, searched by `tvl optimize`",
-        doc: "alternatives that `tvl optimize` searches exhaustively: values of one parameter, or a whole \
-              component of another kind",
+        doc: "alternatives that `tvl optimize` searches: values of one parameter (exhaustively), a range of it \
+              (for the cheapest compliant value, to `tol`), or a whole component of another kind",
         example: "choose pad.k 10MN/m 20MN/m",
         syntax_help: "write `choose COMPONENT.PARAM VALUE VALUE …`, e.g. `choose fill.thickness 0.8m 1.2m 1.6m`",
         words: &[
+            Word {
+                word: "tol",
+                detail: "the tolerance of a range: `FROM..TO tol=1mm`",
+                doc: "how closely `tvl optimize` brackets the cheapest compliant value of a range (by default a \
+                      thousandth of the range)",
+                reserved: false,
+            },
             Word {
                 word: "as",
                 detail: "a whole-component alternative: `as KIND key=value …`",

@@ -7,7 +7,7 @@ use super::{check_range, closest, eval_value, list, validate, Cx};
 use crate::diagnostic::{Code, Diagnostic, Span};
 use crate::ir;
 use crate::registry::{cost_schema, KindSchema, ParamSchema, ParamType, Registry};
-use crate::syntax::{Ident, Item, Opt, Stmt, StmtKind, TrackBlock, Value};
+use crate::syntax::{Ident, Item, Opt, RangeAst, Stmt, StmtKind, TrackBlock, Value};
 use tvl_solver::kinds::KindExt;
 
 /// Lower every `cost` statement of the track blocks (names checked when every
@@ -89,7 +89,7 @@ pub(super) fn lower_choices(
             .collect();
         for item in &block.body {
             let Item::Stmt(s) = item else { continue };
-            let StmtKind::Choose { component, param, values, prices, stray } = &s.kind else { continue };
+            let StmtKind::Choose { component, param, values, prices, stray, range } = &s.kind else { continue };
             let key = format!("{}.{}", component.text, param.text);
             let Some(&(kind, _, params, comp_span)) = comps.iter().find(|c| c.1.text == component.text) else {
                 if block.broken_names.contains(&component.text) {
@@ -154,6 +154,60 @@ pub(super) fn lower_choices(
             if written.is_none() && !alternative_free(schema, params, kind, component, param, cx) {
                 continue;
             }
+            if let Some((r, opts)) = range {
+                let Some((range, ends)) = range_of(r, opts, p, kind, component, param, params, cx) else {
+                    continue;
+                };
+                if tracks.is_none() {
+                    continue;
+                }
+                let (target, replace) = match written {
+                    Some(o) => (cx.source(o.span), true),
+                    None => (cx.source(Span::new(comp_span.end, comp_span.end)), false),
+                };
+                let price: Vec<Opt> = opts.iter().filter(|o| o.key.text != "tol").cloned().collect();
+                // Priced as the range, not as one of its ends.
+                let written_range = format!("{}..{}", quantity_text(&r.from), quantity_text(&r.to));
+                let from = [Value::Name(Ident { text: written_range, span: r.span })];
+                let Some(mut prices) =
+                    value_prices(block, s, &key, component, schema, &from, &[price], &[], comp_span, cx)
+                else {
+                    continue;
+                };
+                if let Some(pr) = &mut prices {
+                    // One price for the whole range: each end (and every value
+                    // searched) writes it.
+                    pr.costs = vec![pr.costs[0].clone(); 2];
+                    if let Some((_, first)) = priced.iter().find(|(n, _)| *n == component.text) {
+                        cx.push(
+                            Diagnostic::new(
+                                Code::ConflictingParams,
+                                s.span,
+                                format!("`{}` is priced by another `choose` already", component.text),
+                            )
+                            .with_label("a second priced choice")
+                            .with_related(*first, "priced here")
+                            .with_help("price one choice of a component"),
+                        );
+                        continue;
+                    }
+                    priced.push((component.text.clone(), s.span));
+                }
+                let source = cx.source(s.span);
+                out.push(ir::Choice {
+                    track: ti,
+                    parameter: key,
+                    values_text: ends.iter().map(|&x| range.text(x)).collect(),
+                    values: ends.to_vec(),
+                    target,
+                    replace,
+                    source,
+                    alternatives: None,
+                    prices,
+                    range: Some(range),
+                });
+                continue;
+            }
             if values.len() < 2 {
                 cx.push(
                     Diagnostic::new(Code::MissingParam, s.span, format!("`choose {key}` needs at least two values"))
@@ -209,6 +263,7 @@ pub(super) fn lower_choices(
                 source,
                 alternatives: None,
                 prices,
+                range: None,
             });
         }
     }
@@ -290,6 +345,107 @@ fn value_prices(
         None => (Span::new(comp_span.end, comp_span.end), false),
     };
     Some(Some(ir::Prices { costs, cost_target: cx.source(cost_span), cost_replace }))
+}
+
+/// The range of `choose KEY FROM..TO [tol=…] …` (`r`, its options `opts`):
+/// each end checked as a value of the parameter `p` (unit, bounds, what a
+/// design with it would fail on), the ends rising, the tolerance of the
+/// parameter's dimension, above zero and below the range's width. With it,
+/// the two ends in SI. `None` when one does not check (reported).
+#[allow(clippy::too_many_arguments)]
+fn range_of(
+    r: &RangeAst,
+    opts: &[Opt],
+    p: &ParamSchema,
+    kind: &Ident,
+    component: &Ident,
+    param: &Ident,
+    params: &[Opt],
+    cx: &mut Cx,
+) -> Option<(ir::ChoiceRange, [f64; 2])> {
+    let key = format!("{}.{}", component.text, param.text);
+    let (from, to) = (Value::Quantity(r.from.clone()), Value::Quantity(r.to.clone()));
+    // Each end on its own: equal ends are an empty range, not a duplicate.
+    let lo = choice_values(std::slice::from_ref(&from), p, kind, component, param, params, cx);
+    let hi = choice_values(std::slice::from_ref(&to), p, kind, component, param, params, cx);
+    let (lo, hi) = (lo?[0], hi?[0]);
+    if lo >= hi {
+        let (message, help) = if lo == hi {
+            (
+                format!("the range of `choose {key}` holds one value"),
+                format!(
+                    "a continuous choice needs a range: widen it, or write the value in the component \
+                     (or list values: `choose {key} {} …`)",
+                    value_text(&from)
+                ),
+            )
+        } else {
+            (
+                format!("the range of `choose {key}` runs downwards"),
+                format!("write the smaller end first: `choose {key} {}..{}`", value_text(&to), value_text(&from)),
+            )
+        };
+        cx.push(Diagnostic::new(Code::Range, r.span, message).with_label("not a rising range").with_help(help));
+        return None;
+    }
+    let tols: Vec<&Opt> = opts.iter().filter(|o| o.key.text == "tol").collect();
+    if let Some(second) = tols.get(1) {
+        cx.push(
+            Diagnostic::new(Code::DuplicateParam, second.span, format!("`tol` is given twice in `choose {key}`"))
+                .with_label("again here")
+                .with_related(tols[0].span, "first here")
+                .with_help("give one tolerance"),
+        );
+        return None;
+    }
+    let width = hi - lo;
+    let tol = match tols.first() {
+        None => width / 1000.0,
+        Some(o) => {
+            let v = o.value.as_ref()?;
+            let mut as_tol = p.clone();
+            as_tol.name = "tol".into();
+            as_tol.min = None;
+            as_tol.max = None;
+            let t = eval_value(v, &as_tol, cx)?;
+            if !(t > 0.0 && t < width) {
+                let dim = p.dimension();
+                cx.push(
+                    Diagnostic::new(
+                        Code::Range,
+                        v.span(),
+                        format!(
+                            "the tolerance of `choose {key}` must be above zero and below the range's width of {}, \
+                             found {}",
+                            super::values::format_value(width, dim),
+                            super::values::format_value(t, dim)
+                        ),
+                    )
+                    .with_label("out of range")
+                    .with_help(format!(
+                        "the search brackets the cheapest value this closely: e.g. `tol={}` (the default is a \
+                         thousandth of the range)",
+                        super::values::format_value(width / 100.0, dim).replace(' ', "")
+                    )),
+                );
+                return None;
+            }
+            t
+        }
+    };
+    let unit = r.from.unit.as_ref().or(r.to.unit.as_ref()).map_or(String::new(), |u| u.text.clone());
+    let unit_si = crate::units::parse_unit(&unit).map_or(1.0, |u| u.factor);
+    // One decimal more than the tolerance needs, and as many as the ends are written with.
+    let mut decimals = ((-(tol / unit_si).log10()).ceil().max(0.0) as usize + 1).min(15);
+    let exact = |x: f64, d: usize| {
+        let s = 10f64.powi(d as i32);
+        let u = x / unit_si;
+        ((u * s).round() / s - u).abs() <= 1e-12 * u.abs().max(1e-300)
+    };
+    while decimals < 15 && !(exact(lo, decimals) && exact(hi, decimals)) {
+        decimals += 1;
+    }
+    Some((ir::ChoiceRange { lo, hi, tol, unit, unit_si, decimals }, [lo, hi]))
 }
 
 /// Whether `param` may be chosen although the component does not write it:
@@ -493,6 +649,7 @@ fn lower_alternatives(
                 replace: true,
                 source,
                 prices: None,
+                range: None,
                 alternatives: Some(ir::Alternatives {
                     also,
                     costs: alts.into_iter().map(|a| a.1).collect(),
@@ -721,4 +878,8 @@ fn value_text(v: &Value) -> String {
         Value::Quantity(q) => format!("{}{}", q.number, q.unit.as_ref().map_or("", |u| u.text.as_str())),
         Value::Name(i) | Value::Str(i) => i.text.clone(),
     }
+}
+
+fn quantity_text(q: &crate::syntax::Quantity) -> String {
+    format!("{}{}", q.number, q.unit.as_ref().map_or("", |u| u.text.as_str()))
 }

@@ -183,6 +183,19 @@ pub(super) fn line(kind: LineKind, p: Pair<Rule>, base: usize) -> Line {
                 cost,
             }
         }
+        Statement::Choose if find(Rule::choose_range).is_some() => {
+            let inner: Vec<Pair<Rule>> = find(Rule::choose_range).expect("checked").into_inner().collect();
+            let r = range(inner.iter().find(|q| q.as_rule() == Rule::range).expect("grammar").clone(), base);
+            let opts = inner.iter().filter(|q| q.as_rule() == Rule::param).map(|q| option(q.clone(), base)).collect();
+            StmtKind::Choose {
+                component: idents[0].clone(),
+                param: idents[1].clone(),
+                values: Vec::new(),
+                prices: Vec::new(),
+                stray: Vec::new(),
+                range: Some((r, opts)),
+            }
+        }
         Statement::Choose => {
             let (mut values, mut prices, mut stray) = (Vec::new(), Vec::<Vec<Opt>>::new(), Vec::new());
             let mut names = 0;
@@ -200,7 +213,7 @@ pub(super) fn line(kind: LineKind, p: Pair<Rule>, base: usize) -> Line {
                     _ => {}
                 }
             }
-            StmtKind::Choose { component: idents[0].clone(), param: idents[1].clone(), values, prices, stray }
+            StmtKind::Choose { component: idents[0].clone(), param: idents[1].clone(), values, prices, stray, range: None }
         }
         Statement::Limit => StmtKind::Limit {
             level: quantity(find(Rule::quantity).expect("grammar"), base),

@@ -115,13 +115,18 @@ pub enum StmtKind {
     },
     /// `choose COMPONENT.PARAM V1 [price…] V2 [price…] …`: `prices[i]` are
     /// the `cost` options written after value i (empty: none); `stray` the
-    /// options written before the first value (an error).
+    /// options written before the first value (an error); `range` the
+    /// continuous form.
     Choose {
         component: Ident,
         param: Ident,
         values: Vec<Value>,
         prices: Vec<Vec<Opt>>,
         stray: Vec<Opt>,
+        /// The range form `choose COMPONENT.PARAM FROM..TO [tol=…] [price…]`
+        /// (then `values`, `prices` and `stray` are empty): the range and the
+        /// options written after it.
+        range: Option<(RangeAst, Vec<Opt>)>,
     },
     /// `choose COMPONENT as KIND key=value … [cost key=value …]`: a
     /// whole-component alternative (and its own cost, if given).
