@@ -31,6 +31,9 @@ use tvl_parser::{Code, Diagnostic, Plugins};
 use tvl_solver::search::{self, Scorer, Slot, Space};
 
 use crate::files::{self, Source};
+
+mod continuous;
+pub use continuous::{Answer, Continuous};
 use crate::{figure, report};
 use crate::{output, solve_error};
 
@@ -155,6 +158,9 @@ pub struct Outcome {
     /// Per `choose` of the optimum's track (the cheapest compliant design,
     /// else the quietest), how level and cost move over its values.
     pub sensitivity: Vec<Sensitivity>,
+    /// Per track with a continuous choice (`choose P FROM..TO`): how its
+    /// search went and its cheapest compliant value.
+    pub continuous: Vec<Continuous>,
 }
 
 /// What to keep of a search.
@@ -229,6 +235,11 @@ pub fn run(args: &OptimizeArgs, env: &crate::Env) -> u8 {
             return 1;
         }
     };
+    for c in &outcome.continuous {
+        if let Some(warn) = &c.warning {
+            eprintln!("tvl: warning: {}: track `{}`: {warn}", src.name, c.track);
+        }
+    }
     if let Some(path) = &args.plot {
         let line: Vec<(f64, f64)> = outcome.pareto.iter().filter_map(|d| Some((d.cost_per_m?, d.total_dba))).collect();
         let file =
@@ -429,6 +440,21 @@ struct Prepared {
     strides: Vec<u64>,
     designs: u64,
     mode: Mode,
+    /// Per choice, the values' texts in place of the model's (the values a
+    /// continuous search evaluated); `None`: the model's.
+    texts: Option<Vec<Option<Vec<String>>>>,
+    /// The continuous search's state (a track with a range).
+    cont: Option<Box<continuous::Cont>>,
+}
+
+impl Prepared {
+    /// The text of value `v` of the track's choice `j`.
+    fn value_text<'a>(&'a self, model: &'a Model, j: usize, v: usize) -> &'a str {
+        match self.texts.as_ref().and_then(|t| t[j].as_ref()) {
+            Some(t) => &t[v],
+            None => &model.choices[self.choices[j]].values_text[v],
+        }
+    }
 }
 
 enum Mode {
@@ -507,6 +533,8 @@ fn prepare(src: &Source, model: &Model, ti: usize) -> Result<Prepared, Failure> 
         strides: strides.clone(),
         designs,
         mode: Mode::Texts,
+        texts: None,
+        cont: None,
     };
     let zeros = vec![0; choices.len()];
     let m0 = check_design(src, model, ti, &zeros)?;
@@ -593,7 +621,16 @@ fn prepare(src: &Source, model: &Model, ti: usize) -> Result<Prepared, Failure> 
     };
     let hz: Vec<f64> = (0..t0.grid.len()).map(|i| t0.grid.frequency(i)).collect();
     let shared = Shared { space, scorer, hz, slots: infos, fixed_cost, priced, limit: limit.level_dba };
-    Ok(Prepared { ti, choices, counts, strides, designs, mode: Mode::Shared(Box::new(shared)) })
+    Ok(Prepared {
+        ti,
+        choices,
+        counts,
+        strides,
+        designs,
+        mode: Mode::Shared(Box::new(shared)),
+        texts: None,
+        cont: None,
+    })
 }
 
 /// The work of the shared search of track `ti` from the file as checked,
@@ -691,9 +728,29 @@ pub fn search_with(
 ) -> Result<Outcome, Failure> {
     let limit = model.limit.as_ref().map_or(f64::NAN, |l| l.level_dba);
     let threads = rayon::current_num_threads().max(1);
-    let mut prepared = Vec::new();
+    // Per track: prepared, or (with a range) its index, searched below.
+    let mut plans: Vec<Result<Prepared, usize>> = Vec::new();
     let (mut seconds, mut bytes, mut total) = (0.0, 0.0, 0u64);
     for ti in 0..model.tracks.len() {
+        if continuous::has_range(model, ti) {
+            // Refuse on the most trials the search may make, bisection included.
+            let em = continuous::estimate_model(model, ti);
+            let d = tvl_parser::budget::designs(&em, ti);
+            let count = d.count.map_or(u64::MAX, |c| c as u64);
+            let rounds = continuous::trials_per_design(model, ti) as f64;
+            let alternatives: usize =
+                model.choices.iter().filter(|c| c.track == ti && c.range.is_none()).map(|c| c.values.len()).sum();
+            seconds += shared_work(&em, ti) / (SEARCH_SPEED_PER_CORE * threads as f64)
+                + rounds * (alternatives + 1) as f64 * CHECK_SECONDS;
+            let rows = model.tracks[ti].nodes.len() as f64 * model.tracks[ti].grid.len() as f64;
+            bytes += threads as f64 * rows * 96.0 + if keep.all { count as f64 * DESIGN_BYTES } else { 0.0 };
+            if count == u64::MAX || seconds > MAX_SECONDS || bytes > available_memory() {
+                return Err(Failure::Refused(refusal(src, &em, ti, count, seconds, bytes)));
+            }
+            total = total.saturating_add(count);
+            plans.push(Err(ti));
+            continue;
+        }
         // Refuse on the counts before checking any alternative.
         let d = tvl_parser::budget::designs(model, ti);
         let count = d.count.map_or(u64::MAX, |c| c as u64);
@@ -709,24 +766,37 @@ pub fn search_with(
         if seconds > MAX_SECONDS || bytes > available_memory() {
             return Err(Failure::Refused(refusal(src, model, ti, p.designs, seconds, bytes)));
         }
-        prepared.push(p);
+        plans.push(Ok(p));
     }
     let est = duration(seconds);
     let stride = total.div_ceil(PLOT_SAMPLE).max(1);
     let done = std::sync::atomic::AtomicU64::new(0);
     let mut sinks = Vec::new();
     let mut order = 0u64;
-    for p in &prepared {
+    let mut prepared = Vec::new();
+    let mut reports = Vec::new();
+    for plan in plans {
         let base = done.load(std::sync::atomic::Ordering::Relaxed);
         let tick = |n: u64| progress(base + n, total, &est);
-        let bands = model.tracks[p.ti].bands.numbers().count();
-        let sink = match &p.mode {
-            Mode::Shared(s) => shared_search(src, model, p, s, keep, stride, bands, order, &tick)?,
-            Mode::Texts => text_search(src, model, p, keep, stride, order, &tick)?,
+        let (p, sink) = match plan {
+            Ok(p) => {
+                let bands = model.tracks[p.ti].bands.numbers().count();
+                let sink = match &p.mode {
+                    Mode::Shared(s) => shared_search(src, model, &p, s, keep, stride, bands, order, &tick)?,
+                    Mode::Texts => text_search(src, model, &p, keep, stride, order, &tick)?,
+                };
+                (p, sink)
+            }
+            Err(ti) => {
+                let (p, sink, report) = continuous::search(src, model, ti, keep, stride, order, &tick)?;
+                reports.push(report);
+                (p, sink)
+            }
         };
         done.fetch_add(p.designs, std::sync::atomic::Ordering::Relaxed);
         order += p.designs;
         sinks.push(sink);
+        prepared.push(p);
     }
     let sink = sinks.into_iter().reduce(Sink::merge).unwrap_or_else(|| Sink::new(keep, stride, 0));
     let design = |r: &Rec| to_design(model, &prepared, r, limit);
@@ -753,6 +823,7 @@ pub fn search_with(
         all,
         sample: sample.iter().filter_map(|r| Some((r.cost?, r.level))).collect(),
         sensitivity,
+        continuous: reports,
     })
 }
 
@@ -808,7 +879,8 @@ fn to_design(model: &Model, prepared: &[Prepared], r: &Rec, limit: f64) -> Desig
         .choices
         .iter()
         .zip(&idx)
-        .map(|(&ci, &v)| (model.choices[ci].parameter.clone(), model.choices[ci].values_text[v].clone()))
+        .enumerate()
+        .map(|(j, (&ci, &v))| (model.choices[ci].parameter.clone(), p.value_text(model, j, v).to_string()))
         .collect();
     Design {
         track: model.tracks[r.track].name.clone(),
@@ -940,6 +1012,9 @@ fn sensitivity(
 ) -> Result<Vec<Sensitivity>, Failure> {
     let p = prepared.iter().find(|p| p.ti == r.track).expect("a prepared track");
     let at = indices(p, r.index);
+    if p.cont.is_some() {
+        return continuous::sensitivity(src, model, p, &at);
+    }
     let mut out = Vec::new();
     for (j, &ci) in p.choices.iter().enumerate() {
         let c = &model.choices[ci];

@@ -75,6 +75,8 @@ pub struct ChoiceRange {
     /// The tolerance of the answer (`tol=…`, by default a thousandth of the
     /// range), in SI: the search brackets the answer this closely.
     pub tol: f64,
+    /// The tolerance as written (`1mm`), or the default's text.
+    pub tol_text: String,
     /// The unit a value is written in (the lower end's, e.g. `m`; empty for a
     /// bare number) and its size in SI (1 for `m`, 1e-3 for `mm`).
     pub unit: String,

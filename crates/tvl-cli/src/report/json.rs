@@ -361,6 +361,8 @@ struct JsonOptimize<'a> {
     sensitivity: &'a [Sensitivity],
     #[serde(skip_serializing_if = "Option::is_none")]
     all: Option<&'a [Design]>,
+    #[serde(skip_serializing_if = "<[_]>::is_empty")]
+    continuous: &'a [crate::optimize::Continuous],
 }
 
 /// `tvl optimize --format json`: the limit, the number of designs and of
@@ -376,6 +378,7 @@ pub fn optimize(w: &mut dyn Write, o: &Outcome) -> io::Result<()> {
         pareto: &o.pareto,
         sensitivity: &o.sensitivity,
         all: o.all.as_deref(),
+        continuous: &o.continuous,
     };
     serde_json::to_writer(&mut *w, &j).map_err(io::Error::other)?;
     writeln!(w)

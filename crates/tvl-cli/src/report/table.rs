@@ -308,6 +308,9 @@ pub fn optimize(w: &mut dyn Write, name: &str, o: &Outcome) -> io::Result<()> {
         }
         None => writeln!(w, "no design with a cost meets the limit")?,
     }
+    for c in &o.continuous {
+        continuous(w, c)?;
+    }
     let rows = |w: &mut dyn Write, title: &str, list: &[Design]| -> io::Result<()> {
         writeln!(w)?;
         writeln!(w, "{title}")?;
@@ -384,6 +387,48 @@ pub fn damping(w: &mut dyn Write, subsystems: usize, seed: u64, damp: f64, point
                 ratio(p.resonance_ratio)
             )?;
         }
+    }
+    Ok(())
+}
+
+/// What the continuous search of one track did and found.
+fn continuous(w: &mut dyn Write, c: &crate::optimize::Continuous) -> io::Result<()> {
+    writeln!(w)?;
+    let ranges: Vec<String> =
+        c.choices.iter().zip(&c.ranges).zip(&c.tolerances).map(|((p, r), t)| format!("{p} {r} (tol {t})")).collect();
+    writeln!(
+        w,
+        "Continuous choice{} of {}: {}; {}, {} values evaluated over {} design{}",
+        if c.choices.len() > 1 { "s" } else { "" },
+        c.track,
+        ranges.join(", "),
+        c.method,
+        c.evaluations,
+        c.designs,
+        if c.designs == 1 { "" } else { "s" }
+    )?;
+    match &c.answer {
+        Some(a) => {
+            for ((p, v), b) in c.choices.iter().zip(&a.values).zip(&a.brackets) {
+                match b {
+                    Some([f, ok]) => writeln!(w, "  cheapest compliant {p} = {v} (bracket {f} fails, {ok} meets)")?,
+                    None => writeln!(w, "  cheapest compliant {p} = {v} (not bisected: an end or a sampled value)")?,
+                }
+            }
+            writeln!(
+                w,
+                "  {} dB(A), cost {} per m",
+                number::level(a.total_dba),
+                a.cost_per_m.map_or_else(|| "–".to_string(), number::money)
+            )?;
+        }
+        None => writeln!(w, "  no value in the range meets the limit")?,
+    }
+    if c.none_compliant > 0 && c.answer.is_some() {
+        writeln!(w, "  {} of {} designs have no compliant value in the range", c.none_compliant, c.designs)?;
+    }
+    if let Some(warn) = &c.warning {
+        writeln!(w, "  warning: {warn}")?;
     }
     Ok(())
 }

@@ -399,6 +399,7 @@ fn range_of(
         return None;
     }
     let width = hi - lo;
+    let written_tol = tols.first().and_then(|o| o.value.as_ref()).map(value_text);
     let tol = match tols.first() {
         None => width / 1000.0,
         Some(o) => {
@@ -445,7 +446,11 @@ fn range_of(
     while decimals < 15 && !(exact(lo, decimals) && exact(hi, decimals)) {
         decimals += 1;
     }
-    Some((ir::ChoiceRange { lo, hi, tol, unit, unit_si, decimals }, [lo, hi]))
+    let tol_text = written_tol.unwrap_or_else(|| {
+        let t = format!("{:.3e}", tol / unit_si);
+        format!("{}{unit}", t.parse::<f64>().map_or(t.clone(), |x| x.to_string()))
+    });
+    Some((ir::ChoiceRange { lo, hi, tol, tol_text, unit, unit_si, decimals }, [lo, hi]))
 }
 
 /// Whether `param` may be chosen although the component does not write it:
