@@ -446,13 +446,13 @@ pub(super) fn search(
                 let mut mids = Vec::new();
                 for &(si, f, p) in &open {
                     let m = r.rounded(0.5 * (f + p));
-                    let s = &states[si];
-                    let mut t = s.best.clone().expect("a bracket has a best");
+                    let mut t = states[si].best.clone().expect("a bracket has a best");
                     t[q] = m;
                     if (p - f).abs() <= r.tol || m == f || m == p {
                         mids.push(None);
+                        states[si].brackets[q] = Some([f, p]);
                     } else {
-                        asks.push((s.idx.clone(), t));
+                        asks.push((states[si].idx.clone(), t));
                         mids.push(Some(m));
                     }
                 }
@@ -462,18 +462,17 @@ pub(super) fn search(
                 trials.points(&asks)?;
                 let mut next = Vec::new();
                 for (&(si, f, p), m) in open.iter().zip(mids) {
-                    let Some(m) = m else {
-                        let s = &mut states[si];
-                        s.brackets[q] = Some([f, p]);
-                        continue;
-                    };
+                    let Some(m) = m else { continue };
                     let s = &mut states[si];
                     let mut t = s.best.clone().expect("a bracket has a best");
                     t[q] = m;
                     let e = trials.get(&s.idx, &t);
                     if e.pass {
+                        // Toward the cheaper end, even by less than a cent:
+                        // the answer is the bracket's compliant end.
                         let here = trials.get(&s.idx, s.best.as_ref().expect("a bracket has a best"));
-                        if better(&e, &here) {
+                        let cost = |e: &Eval| e.cost.unwrap_or(f64::INFINITY);
+                        if cost(&e) <= cost(&here) {
                             s.best = Some(t);
                         }
                         next.push((si, f, m));
