@@ -323,3 +323,24 @@ fn check_reports_every_mistake_of_a_range() {
     assert_eq!(code, 0, "{err}");
     assert!((j["limit"]["tracks"][0]["total_dba"].as_f64().unwrap() - closed_form(1.1)).abs() < A_WEIGHTING_SLACK_DB);
 }
+
+/// The work estimate counts the bisection: 80 × 40 discrete designs with the
+/// fill's thickness a range to 0.01 mm make, per design, 9 samples and
+/// ⌈log2(0.2 m / 0.01 mm)⌉ + 1 + 2 = 18 bisection trials — 86 400 trials of a
+/// fill of 2000 slices, refused at once with that count.
+#[test]
+fn the_refusal_counts_the_bisection_steps() {
+    let example = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/optimize.tvl")).unwrap();
+    let beds: Vec<String> = (0..80).map(|i| format!("{}MN/m3", 10 + i)).collect();
+    let ballast: Vec<String> = (0..40).map(|i| format!("{:.2}m", 0.3 + 0.01 * i as f64)).collect();
+    let text = example
+        .replace("rho=1900kg/m3 E=100MPa damp=15%", "rho=1900kg/m3 E=100MPa damp=15% sublayers=2000")
+        .replace("choose fill.thickness 0.8m 1.2m 1.6m", "choose fill.thickness 0.4m..2m tol=0.01mm")
+        .replace("choose mat.s 10MN/m3 24MN/m3 40MN/m3", &format!("choose mat.s {}", beds.join(" ")))
+        .replace("choose ballast.thickness 0.45m 0.6m", &format!("choose ballast.thickness {}", ballast.join(" ")));
+    assert!(text.contains("sublayers=2000") && text.contains("89MN/m3") && text.contains("tol=0.01mm"));
+    let (code, _, _, err) = run(&["optimize"], &text, "refused.tvl");
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("tvl::too_large") && err.contains("86400 designs"), "{err}");
+    assert!(err.contains("more than the limit of 1 h"), "{err}");
+}
