@@ -33,9 +33,9 @@ use tvl_solver::search::{self, Scorer, Slot, Space};
 use crate::files::{self, Source};
 
 mod continuous;
-pub use continuous::{Answer, Continuous};
 use crate::{figure, report};
 use crate::{output, solve_error};
+pub use continuous::{Answer, Continuous};
 
 /// The longest search `tvl optimize` starts, in seconds of estimated work on
 /// the machine's cores.

@@ -146,7 +146,8 @@ fn bisection_finds_the_closed_form_crossing_within_the_tolerance() {
     // A limit met at a thickness inside the range, written with 3 decimals.
     let limit = ((closed_form(0.9) * 1000.0).round()) / 1000.0;
     // The crossing, bounded for the A-weighting's slack.
-    let (first, last) = (crossing(limit + A_WEIGHTING_SLACK_DB, lo, hi), crossing(limit - A_WEIGHTING_SLACK_DB, lo, hi));
+    let (first, last) =
+        (crossing(limit + A_WEIGHTING_SLACK_DB, lo, hi), crossing(limit - A_WEIGHTING_SLACK_DB, lo, hi));
     assert!(last - first < 1e-6, "the slack moves the crossing by {} m", last - first);
     for (tol, tol_m) in [("1mm", 1e-3), ("0.01mm", 1e-5)] {
         let text = closed_file(limit, &format!("choose fill.thickness 0.5m..2m tol={tol}"), "1m");
@@ -182,10 +183,11 @@ fn combined_with_discrete_choices_matches_a_fine_grid() {
     let example = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/optimize.tvl")).unwrap();
     let discrete_fill = "choose fill.thickness 0.8m 1.2m 1.6m";
     assert!(example.contains(discrete_fill));
-    let (lo, hi, step) = (0.4, 2.0, 0.005);
+    let (lo, hi, step) = (0.4f64, 2.0f64, 0.005f64);
     let continuous = example.replace(discrete_fill, "choose fill.thickness 0.4m..2m tol=5mm");
-    let n = ((hi - lo) / step as f64).round() as usize;
-    let grid: Vec<String> = (0..=n).map(|i| format!("{}m", ((lo + step * i as f64) * 1000.0).round() / 1000.0)).collect();
+    let n = ((hi - lo) / step).round() as usize;
+    let grid: Vec<String> =
+        (0..=n).map(|i| format!("{}m", ((lo + step * i as f64) * 1000.0).round() / 1000.0)).collect();
     let fine = example.replace(discrete_fill, &format!("choose fill.thickness {}", grid.join(" ")));
     let (code, j, _, err) = run(&["optimize", "--format", "json", "--top", "100"], &continuous, "cont.tvl");
     assert_eq!(code, 0, "{err}");
@@ -276,7 +278,8 @@ fn a_tie_in_cost_takes_the_quietest_value_without_bisecting() {
 /// Two ranges: the grid-and-bisection method, said to be a local optimum.
 #[test]
 fn two_ranges_are_searched_and_said_to_be_local() {
-    let text = closed_file(60.0, "choose fill.thickness 0.5m..2m tol=1mm\n  choose top.mass 5000kg..10000kg tol=10kg", "1m");
+    let text =
+        closed_file(60.0, "choose fill.thickness 0.5m..2m tol=1mm\n  choose top.mass 5000kg..10000kg tol=10kg", "1m");
     let limit = ((closed_form(0.9) * 1000.0).round()) / 1000.0;
     let text = text.replace("limit 60dBA", &format!("limit {limit}dBA"));
     let (code, j, _, err) = run(&["optimize", "--format", "json"], &text, "two.tvl");

@@ -38,8 +38,8 @@ use std::collections::HashMap;
 use tvl_parser::ir::{ChoiceRange, Model};
 
 use super::{
-    indices, prepare, shared_search, shared_work, text_search, Failure, Keep, Mode, Prepared, Rec, Sink,
-    CHECK_SECONDS, SEARCH_SPEED_PER_CORE,
+    indices, prepare, shared_search, shared_work, text_search, Failure, Keep, Mode, Prepared, Rec, Sink, CHECK_SECONDS,
+    SEARCH_SPEED_PER_CORE,
 };
 use super::{Sensitivity, SensitivityValue};
 use crate::files::Source;
@@ -173,8 +173,7 @@ impl Cont {
                 }
                 continue;
             }
-            let pick = |v: &[String]| keep[j].iter().map(|&k| v[k].clone()).collect::<Vec<_>>();
-            ch.values_text = pick(&ch.values_text);
+            ch.values_text = keep[j].iter().map(|&k| ch.values_text[k].clone()).collect();
             ch.values = keep[j].iter().map(|&k| ch.values[k]).collect();
             if let Some(p) = &mut ch.prices {
                 p.costs = keep[j].iter().map(|&k| p.costs[k].clone()).collect();
@@ -246,7 +245,9 @@ impl Trials<'_> {
     fn points(&mut self, points: &[(Vec<usize>, Vec<f64>)]) -> Result<(), Failure> {
         let c = self.c;
         let threads = rayon::current_num_threads().max(1);
-        let mut groups: Vec<(Vec<u64>, Vec<f64>, Vec<Vec<usize>>)> = Vec::new();
+        // (the values' bits, the values, the designs that try them)
+        type Group = (Vec<u64>, Vec<f64>, Vec<Vec<usize>>);
+        let mut groups: Vec<Group> = Vec::new();
         for (idx, xs) in points {
             let k = key(idx, xs);
             if self.done.contains_key(&k) {
@@ -545,7 +546,11 @@ pub(super) fn search(
     let answer = best.map(|r| {
         let s = states
             .iter()
-            .find(|s| s.best.as_ref().is_some_and(|b| index_of(&s.idx, &b.iter().map(|x| x.to_bits()).collect::<Vec<_>>()) == r.index))
+            .find(|s| {
+                s.best
+                    .as_ref()
+                    .is_some_and(|b| index_of(&s.idx, &b.iter().map(|x| x.to_bits()).collect::<Vec<_>>()) == r.index)
+            })
             .expect("the answer is a design's best");
         let b = s.best.as_ref().expect("checked");
         Answer {
@@ -593,7 +598,9 @@ pub(super) fn search(
         .choices
         .iter()
         .enumerate()
-        .map(|(j, _)| c.conts.iter().position(|&p| p == j).map(|q| c.values[q].iter().map(|&x| c.ranges[q].text(x)).collect()))
+        .map(|(j, _)| {
+            c.conts.iter().position(|&p| p == j).map(|q| c.values[q].iter().map(|&x| c.ranges[q].text(x)).collect())
+        })
         .collect();
     let prepared = Prepared {
         ti,
@@ -653,12 +660,18 @@ pub fn estimate_model(model: &Model, ti: usize) -> Model {
     let c = Cont::new(model, ti);
     let per = trials_per_design(model, ti);
     let keep: Vec<Vec<usize>> = c.counts.iter().map(|&m| (0..m).collect()).collect();
-    let xs: Vec<Vec<f64>> = c
-        .ranges
-        .iter()
-        .enumerate()
-        .map(|(q, r)| if q == 0 { (0..per).map(|i| r.lo + (r.hi - r.lo) * i as f64 / per as f64).collect() } else { vec![r.lo] })
-        .collect();
+    let xs: Vec<Vec<f64>> =
+        c.ranges
+            .iter()
+            .enumerate()
+            .map(|(q, r)| {
+                if q == 0 {
+                    (0..per).map(|i| r.lo + (r.hi - r.lo) * i as f64 / per as f64).collect()
+                } else {
+                    vec![r.lo]
+                }
+            })
+            .collect();
     c.derive(model, &keep, &xs)
 }
 
@@ -666,7 +679,12 @@ pub fn estimate_model(model: &Model, ti: usize) -> Model {
 /// continuous values are `cont.values`): each discrete choice over its
 /// values and each range over [`SENSITIVITY_POINTS`] values across it (and
 /// the optimum's), the others at the optimum.
-pub(super) fn sensitivity(src: &Source, model: &Model, p: &Prepared, at: &[usize]) -> Result<Vec<Sensitivity>, Failure> {
+pub(super) fn sensitivity(
+    src: &Source,
+    model: &Model,
+    p: &Prepared,
+    at: &[usize],
+) -> Result<Vec<Sensitivity>, Failure> {
     let c = p.cont.as_ref().expect("a continuous track");
     let xs: Vec<f64> = c.conts.iter().enumerate().map(|(q, &j)| c.values[q][at[j]]).collect();
     let idx: Vec<usize> = (0..c.choices.len()).map(|j| if c.conts.contains(&j) { 0 } else { at[j] }).collect();
@@ -716,7 +734,8 @@ pub(super) fn sensitivity(src: &Source, model: &Model, p: &Prepared, at: &[usize
         let level_range_db = levels.clone().fold(f64::NEG_INFINITY, f64::max) - levels.fold(f64::INFINITY, f64::min);
         let costs: Vec<f64> = values.iter().filter_map(|v| v.cost_per_m).collect();
         let cost_range = (!costs.is_empty()).then(|| {
-            costs.iter().copied().fold(f64::NEG_INFINITY, f64::max) - costs.iter().copied().fold(f64::INFINITY, f64::min)
+            costs.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                - costs.iter().copied().fold(f64::INFINITY, f64::min)
         });
         out.push(Sensitivity {
             track: model.tracks[p.ti].name.clone(),

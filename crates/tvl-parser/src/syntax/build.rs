@@ -213,7 +213,14 @@ pub(super) fn line(kind: LineKind, p: Pair<Rule>, base: usize) -> Line {
                     _ => {}
                 }
             }
-            StmtKind::Choose { component: idents[0].clone(), param: idents[1].clone(), values, prices, stray, range: None }
+            StmtKind::Choose {
+                component: idents[0].clone(),
+                param: idents[1].clone(),
+                values,
+                prices,
+                stray,
+                range: None,
+            }
         }
         Statement::Limit => StmtKind::Limit {
             level: quantity(find(Rule::quantity).expect("grammar"), base),
