@@ -181,35 +181,70 @@ fn bisection_finds_the_closed_form_crossing_within_the_tolerance() {
 #[test]
 fn combined_with_discrete_choices_matches_a_fine_grid() {
     let example = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/optimize.tvl")).unwrap();
-    let discrete_fill = "choose fill.thickness 0.8m 1.2m 1.6m";
-    assert!(example.contains(discrete_fill));
+    let j = against_fine_grid(&example, "values");
+    assert_eq!(j["continuous"][0]["designs"], 6);
+    // The Pareto front and the sensitivity read the evaluated values.
+    assert!(j["pareto"].as_array().unwrap().len() > 1);
+    let fill = &j["sensitivity"][0];
+    assert_eq!(fill["choice"], "fill.thickness");
+    assert!(fill["values"].as_array().unwrap().len() >= 5);
+    // The tidy CSV carries the value of each design in the choice's column.
+    let (code, _, csv, err) =
+        run(&["optimize", "--format", "csv"], &example.replace(DISCRETE_FILL, CONTINUOUS_FILL), "cont.tvl");
+    assert_eq!(code, 0, "{err}");
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "fill.thickness").expect("a column per choice");
+    let value = j["cheapest"]["choices"][0][1].as_str().unwrap();
+    assert!(csv.lines().any(|l| l.split(',').nth(col) == Some(value)), "{value} in the CSV");
+}
+
+/// The same with the ballast a whole-component alternative (another layer,
+/// its own price) instead of a list of thicknesses.
+#[test]
+fn combined_with_whole_alternatives_matches_a_fine_grid() {
+    let example = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/optimize.tvl")).unwrap();
+    let text = example.replace(
+        "choose ballast.thickness 0.45m 0.6m",
+        "choose ballast as layer thickness=0.45m rho=2100kg/m3 E=300MPa damp=15% cost per_m3=60 width=4.5m",
+    );
+    assert!(text.contains("E=300MPa"));
+    let j = against_fine_grid(&text, "alternatives");
+    assert_eq!(j["continuous"][0]["designs"], 6);
+}
+
+const DISCRETE_FILL: &str = "choose fill.thickness 0.8m 1.2m 1.6m";
+const CONTINUOUS_FILL: &str = "choose fill.thickness 0.4m..2m tol=5mm";
+
+/// `base` (with the discrete fill of examples/optimize.tvl) searched with the
+/// fill as a 5 mm range and as every value of a 5 mm grid; each discrete
+/// design's answer within the tolerance of the grid's. The range's JSON.
+fn against_fine_grid(base: &str, tag: &str) -> Value {
+    assert!(base.contains(DISCRETE_FILL));
     let (lo, hi, step) = (0.4f64, 2.0f64, 0.005f64);
-    let continuous = example.replace(discrete_fill, "choose fill.thickness 0.4m..2m tol=5mm");
+    let continuous = base.replace(DISCRETE_FILL, CONTINUOUS_FILL);
     let n = ((hi - lo) / step).round() as usize;
     let grid: Vec<String> =
         (0..=n).map(|i| format!("{}m", ((lo + step * i as f64) * 1000.0).round() / 1000.0)).collect();
-    let fine = example.replace(discrete_fill, &format!("choose fill.thickness {}", grid.join(" ")));
-    let (code, j, _, err) = run(&["optimize", "--format", "json", "--top", "100"], &continuous, "cont.tvl");
+    let fine = base.replace(DISCRETE_FILL, &format!("choose fill.thickness {}", grid.join(" ")));
+    let (code, j, _, err) = run(&["optimize", "--format", "json", "--top", "100"], &continuous, &format!("{tag}.tvl"));
     assert_eq!(code, 0, "{err}");
-    let (code, all, _, err) = run(&["optimize", "--format", "json", "--all"], &fine, "fine.tvl");
+    let (code, all, _, err) = run(&["optimize", "--format", "json", "--all"], &fine, &format!("{tag}-fine.tvl"));
     assert_eq!(code, 0, "{err}");
     let key = |d: &Value| format!("{} {}", d["choices"][1][1], d["choices"][2][1]);
     // The fine grid's answer per discrete design: its cheapest compliant value.
-    let mut best: std::collections::BTreeMap<String, (f64, f64)> = Default::default();
+    let mut best: std::collections::BTreeMap<String, f64> = Default::default();
     for d in all["all"].as_array().unwrap() {
         if d["pass"].as_bool().unwrap() {
             let x = metres(d["choices"][0][1].as_str().unwrap());
-            let e = best.entry(key(d)).or_insert((x, d["total_dba"].as_f64().unwrap()));
-            if x < e.0 {
-                *e = (x, d["total_dba"].as_f64().unwrap());
-            }
+            let e = best.entry(key(d)).or_insert(x);
+            *e = e.min(x);
         }
     }
     let shortlist = j["shortlist"].as_array().unwrap();
     assert_eq!(shortlist.len(), best.len(), "one answer per discrete design with a compliant value");
     for d in shortlist {
         let x = metres(d["choices"][0][1].as_str().unwrap());
-        let (g, _) = best[&key(d)];
+        let g = best[&key(d)];
         // The crossing lies in (g − step, g]; the answer within tol above it.
         assert!(x > g - step - 1e-9 && x <= g + 5e-3 + 1e-9, "{}: continuous {x}, grid {g}", key(d));
         assert!(d["pass"].as_bool().unwrap());
@@ -219,13 +254,8 @@ fn combined_with_discrete_choices_matches_a_fine_grid() {
     let cheapest = j["cheapest"]["cost_per_m"].as_f64().unwrap();
     let grid_cheapest = all["cheapest"]["cost_per_m"].as_f64().unwrap();
     assert!((cheapest - grid_cheapest).abs() <= 25.0 * 4.5 * 0.005 + 1e-9, "{cheapest} against {grid_cheapest}");
-    assert_eq!(j["continuous"][0]["designs"], 6);
     assert_eq!(j["continuous"][0]["not_monotone"], 0);
-    // The Pareto front and the sensitivity read the evaluated values.
-    assert!(j["pareto"].as_array().unwrap().len() > 1);
-    let fill = &j["sensitivity"][0];
-    assert_eq!(fill["choice"], "fill.thickness");
-    assert!(fill["values"].as_array().unwrap().len() >= 5);
+    j
 }
 
 /// A thick, soft layer whose level oscillates with the thickness (its
