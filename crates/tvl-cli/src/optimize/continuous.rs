@@ -35,6 +35,8 @@
 
 use std::collections::HashMap;
 
+use rayon::prelude::*;
+
 use tvl_parser::ir::{ChoiceRange, Model};
 
 use super::{
@@ -209,6 +211,13 @@ impl Trials<'_> {
     /// Evaluates the product of `keep` (discrete values per position) and `xs`
     /// (values per range) in one search; every trial is remembered.
     fn product(&mut self, keep: &[Vec<usize>], xs: &[Vec<f64>]) -> Result<(), Failure> {
+        let found = self.search(keep, xs)?;
+        self.remember(vec![found]);
+        Ok(())
+    }
+
+    /// The trials of the product of `keep` and `xs`, searched as one space.
+    fn search(&self, keep: &[Vec<usize>], xs: &[Vec<f64>]) -> Result<Vec<(Key, Eval)>, Failure> {
         let c = self.c;
         let m = c.derive(self.model, keep, xs);
         let p = prepare(self.src, &m, self.ti)?;
@@ -220,7 +229,7 @@ impl Trials<'_> {
             Mode::Texts => text_search(self.src, &m, &p, want, u64::MAX, 0, &noop)?,
         };
         let all = sink.all.unwrap_or_default();
-        let before = self.done.len();
+        let mut out = Vec::with_capacity(all.len());
         for r in all {
             let idx = indices(&p, r.index);
             let mut orig = vec![0; c.choices.len()];
@@ -231,39 +240,50 @@ impl Trials<'_> {
                     None => orig[j] = keep[j][idx[j]],
                 }
             }
-            self.done.insert(key(&orig, &at), Eval { cost: r.cost, level: r.level, pass: r.pass });
+            out.push((key(&orig, &at), Eval { cost: r.cost, level: r.level, pass: r.pass }));
         }
+        Ok(out)
+    }
+
+    fn remember(&mut self, found: Vec<Vec<(Key, Eval)>>) {
+        let before = self.done.len();
+        self.done.extend(found.into_iter().flatten());
         if self.done.len() > before {
             (self.tick)(self.done.len() as u64);
         }
-        Ok(())
     }
 
     /// Evaluates the trials not evaluated yet: those that share their values
     /// together (the space of the discrete values they use) or one by one,
-    /// whichever is estimated less work.
+    /// whichever is estimated less work; the searches in parallel.
     fn points(&mut self, points: &[(Vec<usize>, Vec<f64>)]) -> Result<(), Failure> {
         let c = self.c;
         let threads = rayon::current_num_threads().max(1);
-        // (the values' bits, the values, the designs that try them)
-        type Group = (Vec<u64>, Vec<f64>, Vec<Vec<usize>>);
-        let mut groups: Vec<Group> = Vec::new();
+        // Per value (its bits): the values and the designs that try them.
+        let mut at: HashMap<Vec<u64>, usize> = HashMap::new();
+        let mut groups: Vec<(Vec<f64>, Vec<Vec<usize>>)> = Vec::new();
+        let mut seen: std::collections::HashSet<Key> = std::collections::HashSet::new();
         for (idx, xs) in points {
             let k = key(idx, xs);
-            if self.done.contains_key(&k) {
+            if self.done.contains_key(&k) || !seen.insert(k.clone()) {
                 continue;
             }
-            match groups.iter_mut().find(|g| g.0 == k.1) {
-                Some(g) => {
-                    if !g.2.contains(idx) {
-                        g.2.push(idx.clone());
-                    }
+            match at.get(&k.1) {
+                Some(&g) => groups[g].1.push(idx.clone()),
+                None => {
+                    at.insert(k.1, groups.len());
+                    groups.push((xs.clone(), vec![idx.clone()]));
                 }
-                None => groups.push((k.1, xs.clone(), vec![idx.clone()])),
             }
         }
-        for (_, xs, designs) in groups {
+        let single = |d: &[usize]| d.iter().map(|&v| vec![v]).collect::<Vec<Vec<usize>>>();
+        let mut jobs: Vec<(Vec<Vec<usize>>, Vec<Vec<f64>>)> = Vec::new();
+        for (xs, designs) in groups {
             let one: Vec<Vec<f64>> = xs.iter().map(|&x| vec![x]).collect();
+            if designs.len() == 1 {
+                jobs.push((single(&designs[0]), one));
+                continue;
+            }
             let mut union: Vec<Vec<usize>> = vec![Vec::new(); c.choices.len()];
             for d in &designs {
                 for (j, &v) in d.iter().enumerate() {
@@ -277,17 +297,19 @@ impl Trials<'_> {
             }
             let alternatives: usize = union.iter().map(Vec::len).sum();
             let together = seconds(&c.derive(self.model, &union, &one), self.ti, alternatives, threads);
-            let single: Vec<Vec<usize>> = designs[0].iter().map(|&v| vec![v]).collect();
-            let alone = designs.len() as f64 * seconds(&c.derive(self.model, &single, &one), self.ti, 1, threads);
-            if together <= alone || designs.len() == 1 {
-                self.product(&union, &one)?;
+            let alone =
+                designs.len() as f64 * seconds(&c.derive(self.model, &single(&designs[0]), &one), self.ti, 1, threads);
+            if together <= alone {
+                jobs.push((union, one));
             } else {
-                for d in &designs {
-                    let single: Vec<Vec<usize>> = d.iter().map(|&v| vec![v]).collect();
-                    self.product(&single, &one)?;
-                }
+                jobs.extend(designs.iter().map(|d| (single(d), one.clone())));
             }
         }
+        let found = {
+            let this = &*self;
+            jobs.par_iter().map(|(k, x)| this.search(k, x)).collect::<Result<Vec<_>, Failure>>()?
+        };
+        self.remember(found);
         Ok(())
     }
 
