@@ -277,7 +277,9 @@ impl Trials<'_> {
             }
         }
         let single = |d: &[usize]| d.iter().map(|&v| vec![v]).collect::<Vec<Vec<usize>>>();
-        let mut jobs: Vec<(Vec<Vec<usize>>, Vec<Vec<f64>>)> = Vec::new();
+        // One search each: the discrete values per position and the ranges' values.
+        type Job = (Vec<Vec<usize>>, Vec<Vec<f64>>);
+        let mut jobs: Vec<Job> = Vec::new();
         for (xs, designs) in groups {
             let one: Vec<Vec<f64>> = xs.iter().map(|&x| vec![x]).collect();
             if designs.len() == 1 {
