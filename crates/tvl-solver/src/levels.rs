@@ -14,8 +14,8 @@ pub const VELOCITY_REFERENCE_DIN: f64 = 5e-8;
 
 /// The pole frequencies of the A-weighting (IEC 61672-1:2013, eq. E.1–E.6), Hz.
 const F1: f64 = 20.598_997_057_568_145;
-const F2: f64 = 107.652_646_552_225_4;
-const F3: f64 = 737.862_234_126_944_5;
+const F2: f64 = 107.652_648_643_046_27;
+const F3: f64 = 737.862_230_736_289_9;
 const F4: f64 = 12_194.217_147_998_6;
 
 /// The unnormalised A-weighting 20 lg of the response at `f`.
@@ -285,6 +285,23 @@ mod tests {
         (26, 400.0, -4.8),
         (27, 500.0, -3.2),
     ];
+
+    #[test]
+    fn pole_frequencies_follow_iec_61672_design_formulas() {
+        // IEC 61672-1:2013 Annex E: f_r = 1 kHz, f_L = 10^1.5 Hz, f_H = 10^3.9 Hz,
+        // D² = 1/2 give f1 and f4 (E.2–E.4); f_A = 10^2.45 Hz gives f2 and f3 (E.5).
+        let (fr, fl, fh, d) = (1000f64, 10f64.powf(1.5), 10f64.powf(3.9), 0.5f64.sqrt());
+        let b = (fr * fr + fl * fl * fh * fh / (fr * fr) - d * (fl * fl + fh * fh)) / (1.0 - d);
+        let c = fl * fl * fh * fh;
+        let f1 = ((-b - (b * b - 4.0 * c).sqrt()) / 2.0).sqrt();
+        let f4 = ((-b + (b * b - 4.0 * c).sqrt()) / 2.0).sqrt();
+        let fa = 10f64.powf(2.45);
+        let f2 = (3.0 - 5f64.sqrt()) / 2.0 * fa;
+        let f3 = (3.0 + 5f64.sqrt()) / 2.0 * fa;
+        for (name, ours, formula) in [("f1", F1, f1), ("f2", F2, f2), ("f3", F3, f3), ("f4", F4, f4)] {
+            assert!((ours - formula).abs() <= 1e-11 * formula, "{name}: {ours} against {formula}");
+        }
+    }
 
     #[test]
     fn a_weighting_matches_iec_61672_table() {
