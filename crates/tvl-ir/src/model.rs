@@ -29,6 +29,127 @@ pub struct Model {
     pub costs: Vec<Cost>,
     /// The `choose` statements of every track: the design space of `tvl optimize`.
     pub choices: Vec<Choice>,
+    /// The `require` statements of every track: engineering constraints on
+    /// the track itself, checked by `tvl solve` and per design by `tvl optimize`.
+    pub requirements: Vec<Requirement>,
+}
+
+/// `require QUANTITY(NODE[, FROM..TO]) <= | >= VALUE` or `… in LO..HI`: a
+/// constraint on the track itself (docs/language.md, `require`; the physics
+/// of each quantity in docs/model.md, "Requirements").
+#[derive(Debug, Clone, PartialEq)]
+pub struct Requirement {
+    /// Index of the track in [`Model::tracks`].
+    pub track: usize,
+    /// The node it is about, by name (a design of `tvl optimize` may number
+    /// its nodes differently; the name stays).
+    pub node: String,
+    pub quantity: Required,
+    pub bound: RequiredBound,
+    /// The statement as written, without `require ` (for outputs).
+    pub text: String,
+    pub source: SourceId,
+}
+
+/// What a [`Requirement`] bounds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Required {
+    /// `deflection(NODE)`: the static deflection of the node, m, under the
+    /// static load `load` (N), or, when `None`, under the weight of the
+    /// lumped masses at and above the node (the vehicle's masses above a rail).
+    Deflection { load: Option<f64> },
+    /// `stiffness(NODE)`: the static stiffness of the chain below the node,
+    /// N/m; with `band` (Hz, inclusive), the magnitude |K(f)| of its dynamic
+    /// stiffness at the grid frequencies in that range (the smallest for
+    /// `>=`, the largest for `<=`, both for `in`).
+    Stiffness { band: Option<(f64, f64)> },
+    /// `resonance(NODE)`: the grid frequency, Hz, at which the force into the
+    /// rock per unit force at the node (the loaded node) peaks.
+    Resonance,
+    /// `height(NODE)`: the construction height, m: the sum of the
+    /// thicknesses of the components below the node down to the rock.
+    Height,
+}
+
+impl Required {
+    /// The word of the statement: `deflection`, `stiffness`, `resonance`, `height`.
+    pub fn word(&self) -> &'static str {
+        match self {
+            Required::Deflection { .. } => "deflection",
+            Required::Stiffness { .. } => "stiffness",
+            Required::Resonance => "resonance",
+            Required::Height => "height",
+        }
+    }
+
+    /// The SI unit of the quantity, as outputs print it.
+    pub fn unit(&self) -> &'static str {
+        match self {
+            Required::Deflection { .. } | Required::Height => "m",
+            Required::Stiffness { .. } => "N/m",
+            Required::Resonance => "Hz",
+        }
+    }
+}
+
+/// The bound of a [`Requirement`], in SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RequiredBound {
+    AtMost(f64),
+    AtLeast(f64),
+    /// Both inclusive, `lo <= hi`.
+    Between(f64, f64),
+}
+
+impl RequiredBound {
+    /// Whether `lo..=hi` (the quantity's smallest and largest value: equal
+    /// for a single value) meets the bound. NaN never does.
+    pub fn holds(&self, lo: f64, hi: f64) -> bool {
+        match *self {
+            RequiredBound::AtMost(b) => hi <= b,
+            RequiredBound::AtLeast(b) => lo >= b,
+            RequiredBound::Between(a, b) => lo >= a && hi <= b,
+        }
+    }
+
+    /// The value to report of `lo..=hi` against this bound: the one that
+    /// decides (the largest for `<=`, the smallest for `>=`; for a range,
+    /// the one outside it, else the one nearer an end relative to the range).
+    pub fn decisive(&self, lo: f64, hi: f64) -> f64 {
+        match *self {
+            RequiredBound::AtMost(_) => hi,
+            RequiredBound::AtLeast(_) => lo,
+            RequiredBound::Between(a, b) => {
+                if lo < a || lo.is_nan() {
+                    lo
+                } else if hi > b || hi.is_nan() {
+                    hi
+                } else if lo - a <= b - hi {
+                    lo
+                } else {
+                    hi
+                }
+            }
+        }
+    }
+
+    /// The bound as a text, in the quantity's SI unit: `<= 0.002`, `in 8..20`.
+    pub fn describe(&self) -> String {
+        match *self {
+            RequiredBound::AtMost(b) => format!("<= {b}"),
+            RequiredBound::AtLeast(b) => format!(">= {b}"),
+            RequiredBound::Between(a, b) => format!("in {a}..{b}"),
+        }
+    }
+
+    /// (lower, upper) bound, `None` where there is none.
+    pub fn limits(&self) -> (Option<f64>, Option<f64>) {
+        match *self {
+            RequiredBound::AtMost(b) => (None, Some(b)),
+            RequiredBound::AtLeast(b) => (Some(b), None),
+            RequiredBound::Between(a, b) => (Some(a), Some(b)),
+        }
+    }
 }
 
 /// `choose COMPONENT.PARAM V1 V2 …`: alternative values of one parameter. The

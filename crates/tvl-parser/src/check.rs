@@ -37,6 +37,7 @@ mod grid;
 mod kind;
 mod plausibility;
 mod profile;
+mod requirements;
 mod revalue;
 mod sweeps;
 mod track;
@@ -49,6 +50,7 @@ use track::lower_track;
 use values::{check_range, eval_quantity, eval_value, quantity_of, short, validate, SpanTextHint};
 
 pub use revalue::{revalue, written, NewValue};
+pub use requirements::QUANTITIES as REQUIRED_QUANTITIES;
 pub use sweeps::MAX_SWEEP_POINTS;
 pub use values::{format_value, Values};
 
@@ -365,7 +367,8 @@ fn lower(tree: &SyntaxTree, registry: &Registry, cx: &mut Cx) -> Option<ir::Mode
     let excitations = excitations::lower_excitations(&track_blocks, registry, ok.then_some(&tracks[..]), cx);
     let costs = choices::lower_costs(&track_blocks, ok.then_some(&tracks[..]), cx);
     let choices = choices::lower_choices(&track_blocks, registry, ok.then_some(&tracks[..]), cx);
-    ok.then_some(ir::Model { tracks, comparisons, sweeps, transfers, limit, excitations, costs, choices })
+    let requirements = requirements::lower_requirements(&track_blocks, ok.then_some(&tracks[..]), cx);
+    ok.then_some(ir::Model { tracks, comparisons, sweeps, transfers, limit, excitations, costs, choices, requirements })
 }
 
 /// The `compare T… against R` statements: each names defined tracks, not
@@ -599,14 +602,15 @@ fn outside_track(kind: &StmtKind, span: Span) -> Diagnostic {
         StmtKind::Spectrum { .. } => "`spectrum`".into(),
         StmtKind::Roughness { .. } => "`roughness`".into(),
         StmtKind::Cost { .. } => "`cost`".into(),
+        StmtKind::Require { .. } => "`require`".into(),
         StmtKind::Choose { .. } | StmtKind::ChooseAs { .. } => "`choose`".into(),
         _ => "this statement".into(),
     };
     Diagnostic::new(Code::Structure, span, format!("{what} stands outside a track"))
         .with_label("outside any track")
         .with_help(
-            "put components, `spread`, `load`, `sweep`, `spectrum`, `roughness`, `cost` and `choose` inside a block \
-             `track NAME { … }`",
+            "put components, `spread`, `load`, `sweep`, `spectrum`, `roughness`, `cost`, `choose` and `require` inside \
+             a block `track NAME { … }`",
         )
 }
 

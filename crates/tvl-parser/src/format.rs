@@ -439,6 +439,20 @@ impl<'s> Formatter<'s> {
                 v.extend(ordered(options, Some(&crate::registry::cost_schema())));
                 v
             }
+            StmtKind::Require { quantity, node, band, bound, options } => {
+                let inside = match band {
+                    Some(r) => format!("{}, {}", node.text, range_text(r)),
+                    None => node.text.clone(),
+                };
+                let mut v = vec![kw.clone(), format!("{}({inside})", quantity.text)];
+                match bound {
+                    crate::syntax::BoundAst::AtMost { value, .. } => v.extend(["<=".into(), quantity_text(value)]),
+                    crate::syntax::BoundAst::AtLeast { value, .. } => v.extend([">=".into(), quantity_text(value)]),
+                    crate::syntax::BoundAst::In { range, .. } => v.extend(["in".into(), range_text(range)]),
+                }
+                v.extend(ordered(options, None));
+                v
+            }
             StmtKind::Limit { level, options } => {
                 let mut v = vec![kw.clone(), quantity_text(level)];
                 v.extend(ordered(options, None));

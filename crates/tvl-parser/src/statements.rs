@@ -396,6 +396,58 @@ statements! {
             },
         ],
     }
+    /// `require QUANTITY(NODE[, FROM..TO]) <= VALUE | >= VALUE | in LO..HI`.
+    Require {
+        keyword: "require",
+        scope: Scope::Track,
+        usage: "require deflection(NODE) <= VALUE [load=…] | require stiffness(NODE[, FROM..TO]) >= VALUE | \
+                require resonance(NODE) in LO..HI | require height(NODE) <= VALUE",
+        summary: "a constraint on the track: deflection, stiffness, resonance or construction height at a node",
+        doc: "a constraint on the track itself, checked by `tvl solve` and per design by `tvl optimize` (a design \
+              that breaks one is not compliant): the static `deflection` of a node, the `stiffness` of the chain \
+              below it (static, or |K(f)| over a frequency range), the `resonance` frequency of the force into \
+              the rock per unit load at the loaded node, or the construction `height` below the node",
+        example: "require height(pad) <= 2.2m",
+        syntax_help: "write `require deflection(sleeper) <= 2mm`, `require stiffness(sleeper, 20Hz..80Hz) >= 50MN/m`, \
+                      `require resonance(axle) in 8Hz..20Hz` or `require height(sleeper) <= 2.2m`",
+        words: &[
+            Word {
+                word: "deflection",
+                detail: "static deflection of the node, m",
+                doc: "the static deflection of the node under the static load: `load=` on the statement, else the \
+                      weight of the lumped masses at and above the node; the rock is fixed",
+                reserved: false,
+            },
+            Word {
+                word: "stiffness",
+                detail: "stiffness of the chain below the node, N/m",
+                doc: "the static stiffness of the chain below the node (the rock fixed), or with a range \
+                      `stiffness(NODE, 20Hz..80Hz)` the magnitude of its dynamic stiffness |K(f)| at every grid \
+                      frequency in the range",
+                reserved: false,
+            },
+            Word {
+                word: "resonance",
+                detail: "peak frequency of the force into the rock, Hz",
+                doc: "the grid frequency at which the force into the rock per unit force at the node peaks; the node \
+                      is the one the track's load acts on",
+                reserved: false,
+            },
+            Word {
+                word: "height",
+                detail: "construction height below the node, m",
+                doc: "the construction height: the sum of the thicknesses of the components below the node down to \
+                      the rock",
+                reserved: false,
+            },
+            Word {
+                word: "in",
+                detail: "a range bound: `in LO..HI`",
+                doc: "the quantity must lie in the range, both ends included: `require resonance(axle) in 8Hz..20Hz`",
+                reserved: false,
+            },
+        ],
+    }
 }
 
 /// How many words [`KEYWORDS`] holds.
@@ -485,7 +537,8 @@ mod tests {
                 "roughness",
                 "cost",
                 "choose",
-                "profile"
+                "profile",
+                "require"
             ]
         );
     }

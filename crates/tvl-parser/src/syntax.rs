@@ -69,6 +69,7 @@ impl LineKind {
                 Statement::Cost => Rule::cost_line,
                 Statement::Choose => Rule::choose_line,
                 Statement::Profile => Rule::profile_line,
+                Statement::Require => Rule::require_line,
             },
         }
     }
@@ -225,6 +226,7 @@ fn names_in(stmt: &Stmt) -> Vec<(&Ident, &'static str)> {
         StmtKind::Spectrum { target, .. } | StmtKind::Roughness { target, .. } | StmtKind::Cost { target, .. } => {
             vec![(target, "a component")]
         }
+        StmtKind::Require { node, .. } => vec![(node, "a node")],
         StmtKind::Choose { component, .. } | StmtKind::ChooseAs { component, .. } => {
             vec![(component, "a component")]
         }

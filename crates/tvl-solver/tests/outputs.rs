@@ -263,6 +263,7 @@ fn insertion_loss_of_table1() {
         excitations: Vec::new(),
         costs: Vec::new(),
         choices: Vec::new(),
+        requirements: Vec::new(),
     };
     let s = solve_model(&model).unwrap();
     let (r, t, c) = (&s.tracks[0], &s.tracks[1], &s.comparisons[0]);
@@ -343,6 +344,7 @@ fn unsolvable_tracks_are_errors() {
         excitations: Vec::new(),
         costs: Vec::new(),
         choices: Vec::new(),
+        requirements: Vec::new(),
     };
     assert!(matches!(solve_model(&model), Err(SolveError::GridMismatch { source: SourceId(5), .. })));
     // Broken IR: a component on the wrong node, loads past the end.

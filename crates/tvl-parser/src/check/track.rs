@@ -211,6 +211,7 @@ impl<'a> Block<'a> {
             StmtKind::Spectrum { .. }
             | StmtKind::Roughness { .. }
             | StmtKind::Cost { .. }
+            | StmtKind::Require { .. }
             | StmtKind::Choose { .. }
             | StmtKind::ChooseAs { .. } => {}
             StmtKind::Compare { .. } => {

@@ -2,7 +2,7 @@
 
 use pest::iterators::Pair;
 
-use super::{BandValue, Ident, LineKind, Opt, Quantity, RangeAst, Rule, Stmt, StmtKind, Value};
+use super::{BandValue, BoundAst, Ident, LineKind, Opt, Quantity, RangeAst, Rule, Stmt, StmtKind, Value};
 use crate::diagnostic::Span;
 use crate::statements::Statement;
 
@@ -36,7 +36,7 @@ fn quantity(p: Pair<Rule>, base: usize) -> Quantity {
                 number = q.as_str().to_string();
                 number_span = span_of(&q, base);
             }
-            Rule::unit => unit = Some(ident(&q, base)),
+            Rule::unit | Rule::req_unit => unit = Some(ident(&q, base)),
             _ => {}
         }
     }
@@ -45,7 +45,8 @@ fn quantity(p: Pair<Rule>, base: usize) -> Quantity {
 
 fn range(p: Pair<Rule>, base: usize) -> RangeAst {
     let span = span_of(&p, base);
-    let mut qs = p.into_inner().filter(|q| q.as_rule() == Rule::quantity).map(|q| quantity(q, base));
+    let mut qs =
+        p.into_inner().filter(|q| matches!(q.as_rule(), Rule::quantity | Rule::req_quantity)).map(|q| quantity(q, base));
     let from = qs.next().expect("grammar: range has two quantities");
     let to = qs.next().expect("grammar: range has two quantities");
     RangeAst { from, to, span }
@@ -201,6 +202,30 @@ pub(super) fn line(kind: LineKind, p: Pair<Rule>, base: usize) -> Line {
                 }
             }
             StmtKind::Choose { component: idents[0].clone(), param: idents[1].clone(), values, prices, stray }
+        }
+        Statement::Require => {
+            let bound = match find(Rule::req_op) {
+                Some(op) => {
+                    let value = quantity(find(Rule::quantity).expect("grammar: an operator has a value"), base);
+                    let op_span = span_of(&op, base);
+                    if op.as_str() == "<=" {
+                        BoundAst::AtMost { op: op_span, value }
+                    } else {
+                        BoundAst::AtLeast { op: op_span, value }
+                    }
+                }
+                None => BoundAst::In {
+                    op: span_of(&find(Rule::kw_in).expect("grammar: `in` without an operator"), base),
+                    range: range(find(Rule::range).expect("grammar: `in` has a range"), base),
+                },
+            };
+            StmtKind::Require {
+                quantity: idents[0].clone(),
+                node: idents[1].clone(),
+                band: find(Rule::req_range).map(|r| range(r, base)),
+                bound,
+                options: options(inner.iter().cloned(), base),
+            }
         }
         Statement::Limit => StmtKind::Limit {
             level: quantity(find(Rule::quantity).expect("grammar"), base),

@@ -131,6 +131,16 @@ pub enum StmtKind {
         params: Vec<Opt>,
         cost: Option<Vec<Opt>>,
     },
+    /// `require QUANTITY(NODE[, FROM..TO]) <= VALUE | >= VALUE | in LO..HI
+    /// [key=value …]`: a constraint on the track.
+    Require {
+        quantity: Ident,
+        node: Ident,
+        /// The frequency range inside the parentheses, if any.
+        band: Option<RangeAst>,
+        bound: BoundAst,
+        options: Vec<Opt>,
+    },
     /// `profile NAME table 0m=120MPa …` or `profile NAME law E_ref=… …`: Young's
     /// modulus against depth, for a layer's `E=NAME`.
     Profile {
@@ -161,8 +171,18 @@ impl StmtKind {
             StmtKind::Cost { .. } => Statement::Cost,
             StmtKind::Choose { .. } | StmtKind::ChooseAs { .. } => Statement::Choose,
             StmtKind::Profile { .. } => Statement::Profile,
+            StmtKind::Require { .. } => Statement::Require,
         })
     }
+}
+
+/// The bound of a `require`: `<= VALUE`, `>= VALUE` or `in LO..HI`; `op`
+/// is the operator's span.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum BoundAst {
+    AtMost { op: Span, value: Quantity },
+    AtLeast { op: Span, value: Quantity },
+    In { op: Span, range: RangeAst },
 }
 
 /// `20Hz=-5dB`: a value for the third-octave band of that nominal centre.
