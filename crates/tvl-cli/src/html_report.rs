@@ -61,6 +61,13 @@ pub fn run(args: &ReportArgs, env: &crate::Env) -> u8 {
     };
     let limit = tvl_solver::levels::assess_model(model, &solution);
     let excited = tvl_solver::levels::excited_model(model, &solution);
+    let requirements = match crate::requirements::of_model(model) {
+        Ok(r) => r,
+        Err(e) => {
+            solve_error::report(&src, &e);
+            return 1;
+        }
+    };
     let solved = Solved {
         name: &src.name,
         model,
@@ -69,6 +76,7 @@ pub fn run(args: &ReportArgs, env: &crate::Env) -> u8 {
         sweeps: &sweeps,
         limit: limit.as_ref(),
         excited: &excited,
+        requirements: &requirements,
     };
     let file = Path::new(&src.name).file_name().map_or(src.name.clone(), |n| n.to_string_lossy().into_owned());
 

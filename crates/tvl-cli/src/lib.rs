@@ -21,6 +21,7 @@ mod output;
 mod plot;
 mod plugins;
 pub mod report;
+pub mod requirements;
 pub mod solve;
 pub mod solve_error;
 pub mod sweeps;

@@ -108,7 +108,12 @@ pub struct Design {
     pub cost_per_m: Option<f64>,
     pub total_dba: f64,
     pub margin_db: f64,
+    /// Whether it meets the limit and every requirement.
     pub pass: bool,
+    /// Per `require` of the track: its value, bounds and verdict (left out
+    /// of the JSON when the track has none).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub requirements: Vec<crate::requirements::Met>,
 }
 
 /// How the level and the cost move across the values of one `choose`, the
@@ -155,6 +160,9 @@ pub struct Outcome {
     /// Per `choose` of the optimum's track (the cheapest compliant design,
     /// else the quietest), how level and cost move over its values.
     pub sensitivity: Vec<Sensitivity>,
+    /// The `require` statements of the searched tracks, as written (every
+    /// design is checked against those of its track).
+    pub requirements: Vec<String>,
 }
 
 /// What to keep of a search.
@@ -314,7 +322,11 @@ struct Rec {
     index: u64,
     cost: Option<f64>,
     level: f64,
+    /// The limit and every requirement met.
     pass: bool,
+    /// The resonance frequency from the design's floor spectra (NaN unless
+    /// a requirement needs it).
+    resonance: f64,
 }
 
 /// Cost to the cent, then room level, then the search order; designs
@@ -448,6 +460,8 @@ struct Shared {
     fixed_cost: f64,
     priced: bool,
     limit: f64,
+    /// The track's `require` statements, per design from tables.
+    requirements: Option<crate::requirements::Tables>,
 }
 
 struct SlotInfo {
@@ -531,7 +545,9 @@ fn prepare(src: &Source, model: &Model, ti: usize) -> Result<Prepared, Failure> 
     let mut fixed_cost = total0;
     let mut slots = Vec::new();
     let mut infos = Vec::new();
+    let mut slot_components = Vec::new();
     for (&comp, positions) in &groups {
+        slot_components.push(comp);
         let n: usize = positions.iter().map(|&j| counts[j]).product();
         let mut alternatives = Vec::with_capacity(n);
         let mut combos = Vec::with_capacity(n);
@@ -592,7 +608,13 @@ fn prepare(src: &Source, model: &Model, ti: usize) -> Result<Prepared, Failure> 
         Err(_) => return Ok(texts(designs)),
     };
     let hz: Vec<f64> = (0..t0.grid.len()).map(|i| t0.grid.frequency(i)).collect();
-    let shared = Shared { space, scorer, hz, slots: infos, fixed_cost, priced, limit: limit.level_dba };
+    let slot_counts: Vec<usize> = infos.iter().map(|i| i.combos.len()).collect();
+    let requirements =
+        match crate::requirements::Tables::new(&m0, 0, &space, &slot_components, &slot_counts, &hz) {
+            Ok(r) => r,
+            Err(e) => return Err(design_failure(src, model, &texts(designs), &zeros, e)),
+        };
+    let shared = Shared { space, scorer, hz, slots: infos, fixed_cost, priced, limit: limit.level_dba, requirements };
     Ok(Prepared { ti, choices, counts, strides, designs, mode: Mode::Shared(Box::new(shared)) })
 }
 
@@ -729,7 +751,7 @@ pub fn search_with(
         sinks.push(sink);
     }
     let sink = sinks.into_iter().reduce(Sink::merge).unwrap_or_else(|| Sink::new(keep, stride, 0));
-    let design = |r: &Rec| to_design(model, &prepared, r, limit);
+    let design = |r: &Rec| to_design(src, model, &prepared, r, limit);
     let mut sample: Vec<Rec> = sink.sample.clone();
     sample.sort_by_key(|r| r.order);
     let all = sink.all.as_ref().map(|a| {
@@ -753,6 +775,7 @@ pub fn search_with(
         all,
         sample: sample.iter().filter_map(|r| Some((r.cost?, r.level))).collect(),
         sensitivity,
+        requirements: model.requirements.iter().map(|r| r.text.clone()).collect(),
     })
 }
 
@@ -801,9 +824,13 @@ fn indices(p: &Prepared, index: u64) -> Vec<usize> {
     p.counts.iter().zip(&p.strides).map(|(&c, &s)| ((index / s) % c as u64) as usize).collect()
 }
 
-fn to_design(model: &Model, prepared: &[Prepared], r: &Rec, limit: f64) -> Design {
+fn to_design(src: &Source, model: &Model, prepared: &[Prepared], r: &Rec, limit: f64) -> Design {
     let p = prepared.iter().find(|p| p.ti == r.track).expect("a prepared track");
     let idx = indices(p, r.index);
+    let requirements = match &p.mode {
+        Mode::Shared(s) => s.requirements.as_ref().map_or_else(Vec::new, |t| t.mets(&slot_picks(s, &idx), r.resonance)),
+        Mode::Texts => evaluate(src, model, p.ti, &idx).map(|e| e.3).unwrap_or_default(),
+    };
     let choices = p
         .choices
         .iter()
@@ -818,6 +845,7 @@ fn to_design(model: &Model, prepared: &[Prepared], r: &Rec, limit: f64) -> Desig
         total_dba: r.level,
         margin_db: limit - r.level,
         pass: r.pass,
+        requirements,
     }
 }
 
@@ -860,13 +888,21 @@ fn shared_search(
             let mut levels = std::mem::take(&mut sink.levels);
             let level = s.scorer.levels(floor, &mut levels);
             sink.levels = levels;
+            let (resonance, met) = match &s.requirements {
+                Some(t) => {
+                    let f = t.resonance(floor);
+                    (f, t.pass(picks, f))
+                }
+                None => (f64::NAN, true),
+            };
             sink.offer(Rec {
                 track: p.ti,
                 order: order + index,
                 index,
                 cost: s.priced.then_some(cost),
                 level,
-                pass: level <= s.limit,
+                pass: level <= s.limit && met,
+                resonance,
             });
         },
         tick,
@@ -917,9 +953,9 @@ fn text_search(
             || Sink::new(keep, stride, bands),
             |mut sink, index| {
                 let idx = indices(p, index);
-                let (cost, level, pass) = evaluate(src, model, p.ti, &idx)
+                let (cost, level, pass, _) = evaluate(src, model, p.ti, &idx)
                     .map_err(|(text, diagnostics)| Failure::Design { text, diagnostics })?;
-                sink.offer(Rec { track: p.ti, order: order + index, index, cost, level, pass });
+                sink.offer(Rec { track: p.ti, order: order + index, index, cost, level, pass, resonance: f64::NAN });
                 let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 if n.is_multiple_of(64) {
                     tick(n);
@@ -985,7 +1021,11 @@ fn sensitivity(
                                 .enumerate()
                                 .map(|(k, (i, &pk))| i.cost[keep[k][pk]])
                                 .sum::<f64>();
-                        out.push((picks[slot], s.priced.then_some(cost), level, level <= s.limit));
+                        let met = s.requirements.as_ref().is_none_or(|t| {
+                            let full: Vec<usize> = picks.iter().enumerate().map(|(k, &pk)| keep[k][pk]).collect();
+                            t.pass(&full, t.resonance(floor))
+                        });
+                        out.push((picks[slot], s.priced.then_some(cost), level, level <= s.limit && met));
                     },
                     &|_| {},
                 )
@@ -1002,10 +1042,9 @@ fn sensitivity(
                 for v in 0..p.counts[j] {
                     let mut idx = at.clone();
                     idx[j] = v;
-                    results.push(
-                        evaluate(src, model, p.ti, &idx)
-                            .map_err(|(text, diagnostics)| Failure::Design { text, diagnostics })?,
-                    );
+                    let (cost, level, pass, _) = evaluate(src, model, p.ti, &idx)
+                        .map_err(|(text, diagnostics)| Failure::Design { text, diagnostics })?;
+                    results.push((cost, level, pass));
                 }
             }
         }
@@ -1123,14 +1162,15 @@ fn variant_edits(src: &Source, model: &Model, ti: usize, idx: &[usize]) -> Vec<(
     edits
 }
 
-/// One design checked and solved as its own text: (cost, level, pass).
+/// One design checked and solved as its own text: (cost, level, pass, its
+/// requirements); it passes when it meets the limit and every requirement.
 #[allow(clippy::type_complexity)]
 fn evaluate(
     src: &Source,
     model: &Model,
     ti: usize,
     idx: &[usize],
-) -> Result<(Option<f64>, f64, bool), (String, Vec<Diagnostic>)> {
+) -> Result<(Option<f64>, f64, bool, Vec<crate::requirements::Met>), (String, Vec<Diagnostic>)> {
     let text = design_text(src, model, ti, idx);
     // The registry already holds the kinds of the file's plugins.
     let checked = tvl_parser::check_with(
@@ -1159,5 +1199,10 @@ fn evaluate(
     };
     let report = tvl_solver::levels::assess_model(&one, &sol).expect("the model has a limit");
     let a = &report.tracks[0];
-    Ok((one.track_cost(0), a.levels.total_dba, a.pass))
+    let met = match crate::requirements::of_track(&one, 0) {
+        Ok(m) => m,
+        Err(e) => return Err((text, vec![solve_error::diagnostic(&checked, &e)])),
+    };
+    let pass = a.pass && met.iter().all(|m| m.pass);
+    Ok((one.track_cost(0), a.levels.total_dba, pass, met))
 }

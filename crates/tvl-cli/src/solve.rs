@@ -36,8 +36,8 @@ pub struct SolveArgs {
     /// need every node at every frequency in memory; the band values stream).
     #[arg(long)]
     pub bands: bool,
-    /// Exit with status 1 when any track exceeds the file's `limit` (status 2
-    /// when the file has no `limit` statement).
+    /// Exit with status 1 when any track exceeds the file's `limit` or breaks
+    /// one of its `require` statements (status 2 when the file has neither).
     #[arg(long)]
     pub require_limit: bool,
     /// Treat warnings as errors: exit with status 1 when any warning is
@@ -161,8 +161,11 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
         tvl_solver::solve_model(model)
     };
     let solved = solved.and_then(|s| Ok((s, sweeps::solve_all(model)?)));
-    if args.require_limit && model.limit.is_none() {
-        eprintln!("tvl: --require-limit: {} has no `limit` statement (e.g. `limit 32dBA transfer=NAME`)", src.name);
+    if args.require_limit && model.limit.is_none() && model.requirements.is_empty() {
+        eprintln!(
+            "tvl: --require-limit: {} has no `limit` statement (e.g. `limit 32dBA transfer=NAME`) and no `require`",
+            src.name
+        );
         return 2;
     }
     let (solution, sweeps) = match solved {
@@ -178,6 +181,13 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
     }
     let limit = tvl_solver::levels::assess_model(model, &solution);
     let excited = tvl_solver::levels::excited_model(model, &solution);
+    let requirements = match crate::requirements::of_model(model) {
+        Ok(r) => r,
+        Err(e) => {
+            solve_error::report(&src, &e);
+            return 1;
+        }
+    };
     let solved = Solved {
         name: &src.name,
         model,
@@ -186,6 +196,7 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
         sweeps: &sweeps,
         limit: limit.as_ref(),
         excited: &excited,
+        requirements: &requirements,
     };
     let what = report::rows::SolveRows { quantity: args.quantity, bands_only: args.bands };
     let result = match args.format {
@@ -202,6 +213,20 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
         }),
     };
     match result {
+        Ok(()) if args.require_limit && requirements.iter().any(|(_, m)| m.iter().any(|m| !m.pass)) => {
+            let broken: Vec<String> = requirements
+                .iter()
+                .flat_map(|(ti, m)| {
+                    m.iter().filter(|m| !m.pass).map(|m| format!("{}: {}", model.tracks[*ti].name, m.requirement))
+                })
+                .collect();
+            eprintln!("tvl: --require-limit: a requirement is not met: {}", broken.join("; "));
+            if limit.as_ref().is_some_and(|l| !l.all_pass()) {
+                let l = limit.as_ref().expect("checked");
+                eprintln!("tvl: --require-limit: and a track is over the limit of {} dB(A)", number::level(l.limit_dba));
+            }
+            1
+        }
         Ok(()) if args.require_limit && limit.as_ref().is_some_and(|l| !l.all_pass()) => {
             let l = limit.as_ref().expect("checked above");
             let failed: Vec<&str> =
@@ -274,7 +299,19 @@ pub fn json(
     // The JSON does not read the syntax tree (only the table and CSV name a
     // sweep's units as written).
     let tree = tvl_parser::syntax::SyntaxTree::default();
-    let solved = Solved { name: "", model, tree: &tree, solution, sweeps, limit: limit.as_ref(), excited: &excited };
+    // A requirement that cannot be evaluated is left out here (`tvl solve`
+    // reports it as an error).
+    let requirements = crate::requirements::of_model(model).unwrap_or_default();
+    let solved = Solved {
+        name: "",
+        model,
+        tree: &tree,
+        solution,
+        sweeps,
+        limit: limit.as_ref(),
+        excited: &excited,
+        requirements: &requirements,
+    };
     let mut out = Vec::new();
     report::json::solve(&mut out, &solved).expect("writing to memory does not fail");
     String::from_utf8(out).expect("serde_json writes UTF-8")

@@ -25,6 +25,7 @@ pub mod levels;
 pub mod plan;
 pub mod rail;
 pub mod rail_track;
+pub mod requirements;
 pub mod search;
 pub mod solution;
 pub mod spreading;

@@ -115,6 +115,14 @@ pub struct RailWork {
     lu: LuWork,
 }
 
+impl RailWork {
+    /// The rail's static solve on supports of static stiffness `ks` (N/m):
+    /// its deflection under the wheel per newton and the sleeper's share.
+    pub fn rail_static(&mut self, ks: f64) -> Result<crate::rail::RailStatic, String> {
+        self.rail.solve_static(ks).map_err(|e| e.to_string())
+    }
+}
+
 /// One frequency of a rail track.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RailPoint {

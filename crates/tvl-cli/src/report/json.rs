@@ -122,6 +122,15 @@ struct JsonModel<'a> {
     limit: Option<JsonLimit<'a>>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     excitations: Vec<JsonExcited<'a>>,
+    /// The `require` statements per track, evaluated on the track as written.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    requirements: Vec<JsonRequirements<'a>>,
+}
+
+#[derive(Serialize)]
+struct JsonRequirements<'a> {
+    track: &'a str,
+    requirements: &'a [crate::requirements::Met],
 }
 
 #[derive(Serialize)]
@@ -279,6 +288,11 @@ fn json_model<'a>(s: &Solved<'a>) -> JsonModel<'a> {
     JsonModel {
         limit: s.limit.map(|l| json_limit(model, sol, l)),
         excitations: s.excited.iter().map(|x| json_excited(sol, x)).collect(),
+        requirements: s
+            .requirements
+            .iter()
+            .map(|(ti, m)| JsonRequirements { track: &sol.tracks[*ti].name, requirements: m })
+            .collect(),
         sweeps: sweeps(model, s.sweeps),
         schema_version: 1,
         tracks: sol.tracks.iter().map(json_track).collect(),

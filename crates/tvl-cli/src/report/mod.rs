@@ -34,6 +34,9 @@ pub struct Solved<'a> {
     pub limit: Option<&'a LimitReport>,
     /// The tracks under an `excitation` (band force in place of the unit load).
     pub excited: &'a [Excited],
+    /// The `require` statements evaluated on the tracks as written: (track
+    /// index, its requirements), for the tracks that have any.
+    pub requirements: &'a [(usize, Vec<crate::requirements::Met>)],
 }
 
 impl Solved<'_> {

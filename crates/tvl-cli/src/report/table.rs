@@ -20,7 +20,27 @@ pub fn solve(w: &mut dyn Write, s: &Solved) -> io::Result<()> {
     if let Some(l) = s.limit {
         limit(w, s, l)?;
     }
+    requirements(w, s)?;
     sweeps(w, s, s.tree, s.sweeps)
+}
+
+/// The `require` statements per track, on the track as written.
+fn requirements(w: &mut dyn Write, s: &Solved) -> io::Result<()> {
+    for (ti, list) in s.requirements {
+        writeln!(w)?;
+        let broken = list.iter().filter(|m| !m.pass).count();
+        writeln!(
+            w,
+            "requirements of track {}: {} of {} met",
+            s.track(*ti),
+            list.len() - broken,
+            list.len()
+        )?;
+        for m in list {
+            writeln!(w, "  {}", crate::requirements::line(m))?;
+        }
+    }
+    Ok(())
 }
 
 /// Per track its band levels, per comparison its band insertion losses.
@@ -287,13 +307,17 @@ pub fn describe(d: &Design) -> String {
 /// of the optimum to each choice.
 pub fn optimize(w: &mut dyn Write, name: &str, o: &Outcome) -> io::Result<()> {
     let money = |c: Option<f64>| c.map_or_else(String::new, number::money);
+    let and = if o.requirements.is_empty() { "" } else { " and every requirement" };
     writeln!(
         w,
-        "{name}: {} designs, {} meet the limit of {} dB(A)",
+        "{name}: {} designs, {} meet the limit of {} dB(A){and}",
         o.designs,
         o.compliant,
         number::level(o.limit_dba)
     )?;
+    for r in &o.requirements {
+        writeln!(w, "  require {r}")?;
+    }
     writeln!(w)?;
     match &o.cheapest {
         Some(d) => {
@@ -308,6 +332,11 @@ pub fn optimize(w: &mut dyn Write, name: &str, o: &Outcome) -> io::Result<()> {
         }
         None => writeln!(w, "no design with a cost meets the limit")?,
     }
+    if let Some(d) = &o.cheapest {
+        for m in &d.requirements {
+            writeln!(w, "  {}", crate::requirements::line(m))?;
+        }
+    }
     let rows = |w: &mut dyn Write, title: &str, list: &[Design]| -> io::Result<()> {
         writeln!(w)?;
         writeln!(w, "{title}")?;
@@ -321,6 +350,10 @@ pub fn optimize(w: &mut dyn Write, name: &str, o: &Outcome) -> io::Result<()> {
                 if d.pass { "PASS" } else { "FAIL" },
                 describe(d)
             )?;
+            let broken: Vec<&str> = d.requirements.iter().filter(|m| !m.pass).map(|m| m.requirement.as_str()).collect();
+            if !broken.is_empty() {
+                writeln!(w, "  {:>10}  {:>8}  {:>5}  breaks {}", "", "", "", broken.join(", "))?;
+            }
         }
         Ok(())
     };

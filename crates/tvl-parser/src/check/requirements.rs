@@ -236,6 +236,41 @@ fn lower_one(
         );
         return None;
     }
+    if let Some((ri, _)) = tvl_solver::rail_track::of(track) {
+        let rail_node = track.components[ri].node;
+        let (bad, what_rail) = match word {
+            "deflection" => (ni < rail_node, "above the rail"),
+            "stiffness" => (ni <= rail_node, "on or above the rail"),
+            _ => (false, ""),
+        };
+        if bad {
+            cx.push(
+                Diagnostic::new(
+                    Code::Structure,
+                    node.span,
+                    format!("`{}` is {what_rail}: {what} is of the support below the rail", node.text),
+                )
+                .with_label(what_rail)
+                .with_help(format!(
+                    "name the rail `{}` (a deflection: the rail's under the wheel) or a node below it",
+                    track.components[ri].name
+                )),
+            );
+            return None;
+        }
+    }
+    if word == "deflection" && load.is_none() && ok && tvl_solver::requirements::static_load(track, ni) <= 0.0 {
+        cx.push(
+            Diagnostic::new(
+                Code::MissingParam,
+                span,
+                format!("no lumped mass at or above `{}` gives a static load", node.text),
+            )
+            .with_label("no static load")
+            .with_help("give the static wheel or axle load on the statement, e.g. `load=112.5kN`"),
+        );
+        return None;
+    }
     if word == "resonance" {
         let mut loaded: Vec<usize> = track.loads.iter().map(|l| l.node).collect();
         loaded.sort_unstable();
