@@ -41,6 +41,9 @@ pub enum Table {
     Sweeps,
     /// Per sweep point, reference track and band: insertion losses.
     IlSweeps,
+    /// `tvl solve`: per track and `require` statement its value, bounds and
+    /// verdict (`node` its node).
+    Requirements,
     /// Per track, node and grid frequency: the complex amplitude of the node.
     NarrowBand,
     /// Per track and grid frequency: the complex force, velocity and acceleration of the floor.
@@ -58,7 +61,7 @@ pub enum Table {
 }
 
 impl Table {
-    pub const ALL: [Table; 15] = [
+    pub const ALL: [Table; 16] = [
         Table::Tracks,
         Table::Nodes,
         Table::Bands,
@@ -68,6 +71,7 @@ impl Table {
         Table::LimitBands,
         Table::Sweeps,
         Table::IlSweeps,
+        Table::Requirements,
         Table::NarrowBand,
         Table::FloorNarrowBand,
         Table::IlNarrowBand,
@@ -93,6 +97,7 @@ impl Table {
             Table::RailBands => "rail_bands",
             Table::RailNarrowBand => "rail_narrow_band",
             Table::Designs => "designs",
+            Table::Requirements => "requirements",
         }
     }
 }
@@ -209,6 +214,7 @@ pub mod unit {
     pub const DB_M: &str = "dB/m";
     pub const RATIO: &str = "1";
     pub const FLAG: &str = "";
+    pub const HZ: &str = "Hz";
 }
 
 /// What [`solve`] writes.
@@ -368,6 +374,14 @@ pub fn solve<'a>(s: &Solved<'a>, what: SolveRows, sink: &mut Sink<'_, 'a>) -> io
             sink(&row("floor_velocity_under_wheel_db", &r.under_wheel_velocity_db, DB_V))?;
         }
     }
+    for (ti, list) in s.requirements {
+        let track = s.model.tracks[*ti].name.as_str();
+        for m in list {
+            for (q, v, u) in requirement_values(m) {
+                sink(&Row { node: m.node.as_str(), ..Row::new(Table::Requirements, track, q, v, u) })?;
+            }
+        }
+    }
     if what.bands_only {
         return Ok(());
     }
@@ -476,8 +490,43 @@ pub fn optimize<'a>(limit: (f64, &'a str, &'a str), o: &'a Outcome, sink: &mut S
         sink(&row("pareto", Value::Flag(front.contains(&key(d))), FLAG))?;
         sink(&row("shortlist", Value::Flag(short.contains(&key(d))), FLAG))?;
         sink(&row("cheapest", Value::Flag(cheapest == Some(key(d))), FLAG))?;
+        for m in &d.requirements {
+            let node = m.node.as_str();
+            for (q, v, u) in requirement_values(m) {
+                sink(&Row { node, ..row(q, v, u) })?;
+            }
+        }
     }
     Ok(())
+}
+
+/// The rows of one evaluated requirement: its value, its bounds and its
+/// verdict, as quantities named after it (`deflection`, `deflection_upper`,
+/// `deflection_lower`, `deflection_pass`); a bound that is not given has no row.
+fn requirement_values(m: &crate::requirements::Met) -> Vec<(&'static str, Value, &'static str)> {
+    let unit = match m.unit {
+        "m" => unit::M,
+        "N/m" => unit::N_M,
+        _ => unit::HZ,
+    };
+    let [value, lower, upper, pass] = match m.quantity {
+        "deflection" => ["deflection", "deflection_lower", "deflection_upper", "deflection_pass"],
+        "stiffness" => ["stiffness", "stiffness_lower", "stiffness_upper", "stiffness_pass"],
+        "dynamic_stiffness" => {
+            ["dynamic_stiffness", "dynamic_stiffness_lower", "dynamic_stiffness_upper", "dynamic_stiffness_pass"]
+        }
+        "resonance" => ["resonance", "resonance_lower", "resonance_upper", "resonance_pass"],
+        _ => ["height", "height_lower", "height_upper", "height_pass"],
+    };
+    let mut out = vec![(value, Value::Real(m.value), unit)];
+    if let Some(l) = m.lower {
+        out.push((lower, Value::Real(l), unit));
+    }
+    if let Some(u) = m.upper {
+        out.push((upper, Value::Real(u), unit));
+    }
+    out.push((pass, Value::Flag(m.pass), unit::FLAG));
+    out
 }
 
 /// The parameter columns that follow [`COLUMNS`]: the names of every swept
