@@ -240,3 +240,32 @@ fn solve_shows_and_enforces_the_requirements() {
     let csv = String::from_utf8_lossy(&out.stdout);
     assert!(csv.lines().any(|l| l.starts_with("requirements,t,,sleeper,") && l.contains(",height_pass,0,")), "{csv}");
 }
+
+/// examples/optimize.tvl: its requirements change the cheapest design, as
+/// its comment says (the soft mat deflects 8.5–10.5 mm, the 24 MN/m3 one
+/// 4.8 mm; no design with the 1.6 m fill fits 2.2 m).
+#[test]
+fn the_example_s_requirements_change_its_cheapest_design() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/optimize.tvl");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("\n  require deflection(sleeper) <= 5mm\n"));
+    let without: String = text.lines().filter(|l| !l.trim_start().starts_with("require ")).map(|l| l.to_string() + "\n").collect();
+    let (code, j, err) = run(&["optimize", "--format", "json", "--all"], &text, "example.tvl");
+    assert_eq!(code, 0, "{err}");
+    let (_, free, _) = run(&["optimize", "--format", "json"], &without, "example-free.tvl");
+    let mat = |d: &Value| d["choices"][1][1].as_str().unwrap().to_string();
+    assert_eq!(mat(&free["cheapest"]), "10MN/m3");
+    assert_eq!(mat(&j["cheapest"]), "24MN/m3");
+    let d = j["cheapest"]["requirements"][0]["value"].as_f64().unwrap();
+    assert!((d - 4.8e-3).abs() < 0.05e-3, "{d}");
+    for d in j["all"].as_array().unwrap() {
+        let deflection = d["requirements"][0]["value"].as_f64().unwrap();
+        if mat(d) == "10MN/m3" {
+            assert!((8.5e-3..=10.5e-3).contains(&deflection), "{deflection}");
+        }
+        if d["choices"][0][1] == "1.6m" {
+            assert_eq!(d["requirements"][1]["pass"], false, "{d}");
+            assert_eq!(d["pass"], false);
+        }
+    }
+}
