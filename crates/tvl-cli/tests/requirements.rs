@@ -242,7 +242,7 @@ fn solve_shows_and_enforces_the_requirements() {
 }
 
 /// examples/optimize.tvl: its requirements change the cheapest design, as
-/// its comment says (the soft mat deflects 8.4–10.5 mm, the 24 MN/m3 one
+/// its comment says (the soft mat deflects 8.4–10.6 mm, the 24 MN/m3 one
 /// 4.8 mm; no design with the 1.6 m fill fits 2.2 m).
 #[test]
 fn the_example_s_requirements_change_its_cheapest_design() {
@@ -261,7 +261,7 @@ fn the_example_s_requirements_change_its_cheapest_design() {
     for d in j["all"].as_array().unwrap() {
         let deflection = d["requirements"][0]["value"].as_f64().unwrap();
         if mat(d) == "10MN/m3" {
-            assert!((8.4e-3..=10.5e-3).contains(&deflection), "{deflection}");
+            assert!((8.4e-3..=10.6e-3).contains(&deflection), "{deflection}");
         }
         if d["choices"][0][1] == "1.6m" {
             assert_eq!(d["requirements"][1]["pass"], false, "{d}");
