@@ -158,6 +158,9 @@ def solve_rows(j, quantity="displacement_m"):
                              ("transfer_db", "dB"), ("room_db", "dB re 20 uPa"), ("a_weighting_db", "dB"),
                              ("room_dba", "dB(A)")]:
                     r.add("limit_bands", q, num(a[q][i]), u, band_hz=nom, **lab)
+    for t in j.get("requirements", []):
+        for m in t["requirements"]:
+            add_requirement(r, "requirements", m, track=t["track"], node=m["node"])
     for s in j["sweeps"]:
         b = s["bands"]
         for p, vals in enumerate(s["values"]):
@@ -171,6 +174,17 @@ def solve_rows(j, quantity="displacement_m"):
                     for ref, table in b[q].items():
                         r.add("il_sweeps", q, num(table[p][i]), "dB", params=params, reference=ref, **lab)
     return r
+
+
+def add_requirement(r, table, m, **lab):
+    """The rows of one evaluated `require`: its value, its bounds (where
+    given) and its verdict, as quantities named after it."""
+    q = m["quantity"]
+    r.add(table, q, num(m["value"]), m["unit"], **lab)
+    for bound in ("lower", "upper"):
+        if m[bound] is not None:
+            r.add(table, f"{q}_{bound}", num(m[bound]), m["unit"], **lab)
+    r.add(table, f"{q}_pass", float(m["pass"]), "", **lab)
 
 
 def optimize_rows(j, transfer):
@@ -187,6 +201,8 @@ def optimize_rows(j, transfer):
         r.add("designs", "pareto", float(key(d) in front), "", **lab)
         r.add("designs", "shortlist", float(key(d) in short), "", **lab)
         r.add("designs", "cheapest", float(j["cheapest"] is not None and key(d) == key(j["cheapest"])), "", **lab)
+        for m in d.get("requirements", []):
+            add_requirement(r, "designs", m, node=m["node"], **lab)
     return r
 
 

@@ -19,7 +19,7 @@ const grammarPath = path.join(root, "syntaxes", "tvl.tmLanguage.json");
 const examplesDir = path.join(root, "..", "..", "examples");
 
 const KINDS = ["layer", "mass", "mass_spring", "mat", "measured", "rail", "rock", "spring"];
-const KEYWORDS = ["tvl", "frequency", "bands", "plugin", "track", "spread", "load", "compare", "sweep", "transfer", "limit", "spectrum", "roughness", "cost", "choose", "profile"];
+const KEYWORDS = ["tvl", "frequency", "bands", "plugin", "track", "spread", "load", "compare", "sweep", "transfer", "limit", "spectrum", "roughness", "cost", "choose", "profile", "require"];
 
 let passed = 0;
 let failed = 0;

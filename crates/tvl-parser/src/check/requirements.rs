@@ -25,9 +25,28 @@ pub(super) fn lower_requirements(
 ) -> Vec<ir::Requirement> {
     let mut out = Vec::new();
     for (ti, block) in blocks.iter().enumerate() {
+        // One requirement per quantity and node: outputs name a requirement
+        // by them (the CSV's `node` and `quantity`).
+        let mut seen: Vec<(String, bool, String, Span)> = Vec::new();
         for item in &block.body {
             let Item::Stmt(s) = item else { continue };
             let StmtKind::Require { quantity, node, band, bound, options } = &s.kind else { continue };
+            let key = (quantity.text.clone(), band.is_some(), node.text.clone());
+            if let Some((.., first)) = seen.iter().find(|(q, b, n, _)| (q, b, n) == (&key.0, &key.1, &key.2)) {
+                let what = if key.1 { format!("{} over a range", key.0) } else { key.0.clone() };
+                cx.push(
+                    Diagnostic::new(
+                        Code::DuplicateName,
+                        s.span,
+                        format!("a second requirement on the {what} of `{}`", node.text),
+                    )
+                    .with_label("second")
+                    .with_related(*first, "first here")
+                    .with_help("give one requirement per quantity and node: both bounds as `in LO..HI`"),
+                );
+                continue;
+            }
+            seen.push((key.0, key.1, key.2, s.span));
             let track = tracks.map(|t| &t[ti]);
             if let Some(r) = lower_one(ti, track, s.span, quantity, node, band.as_ref(), bound, options, cx) {
                 out.push(r);
