@@ -157,6 +157,8 @@ pub struct Outcome {
     pub all: Option<Vec<Design>>,
     /// (cost, level) of a regular sample of the designs, for the figure.
     pub sample: Vec<(f64, f64)>,
+    /// Those of the sample that meet the limit but break a requirement.
+    pub broken: Vec<(f64, f64)>,
     /// Per `choose` of the optimum's track (the cheapest compliant design,
     /// else the quietest), how level and cost move over its values.
     pub sensitivity: Vec<Sensitivity>,
@@ -247,6 +249,7 @@ pub fn run(args: &OptimizeArgs, env: &crate::Env) -> u8 {
         let fig = figure::pareto::Pareto {
             title: &title,
             designs: &outcome.sample,
+            broken: &outcome.broken,
             front: &line,
             limit: outcome.limit_dba,
             cheapest,
@@ -774,6 +777,7 @@ pub fn search_with(
         pareto: sink.front.iter().map(design).collect(),
         all,
         sample: sample.iter().filter_map(|r| Some((r.cost?, r.level))).collect(),
+        broken: sample.iter().filter(|r| !r.pass && r.level <= limit).filter_map(|r| Some((r.cost?, r.level))).collect(),
         sensitivity,
         requirements: model.requirements.iter().map(|r| r.text.clone()).collect(),
     })

@@ -22,10 +22,17 @@ fn tmp(name: &str) -> PathBuf {
     dir.join(name)
 }
 
+/// The example without its `require` statements: these tests are of the
+/// search against the limit alone (tests/requirements.rs has the requirements).
+fn unconstrained() -> String {
+    let text = std::fs::read_to_string(example()).unwrap();
+    text.lines().filter(|l| !l.trim_start().starts_with("require ")).map(|l| format!("{l}\n")).collect()
+}
+
 /// A tighter limit, so that the optimum is neither the cheapest nor the
 /// quietest design.
 fn base() -> String {
-    std::fs::read_to_string(example()).unwrap().replace("limit 32dBA", "limit 20dBA")
+    unconstrained().replace("limit 32dBA", "limit 20dBA")
 }
 
 #[test]
@@ -316,7 +323,7 @@ fn a_cost_tie_made_by_floating_point_sums_goes_to_the_quieter_design() {
 /// code. A rock chosen as another rock is fine for both.
 #[test]
 fn check_rejects_every_file_optimize_would_reject() {
-    let example = std::fs::read_to_string(example()).unwrap();
+    let example = unconstrained();
     let keep_one = |line: &str| {
         let text = example
             .replace("  choose fill.thickness 0.8m 1.2m 1.6m\n", &format!("  {line}\n"))

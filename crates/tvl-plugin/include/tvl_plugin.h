@@ -28,7 +28,7 @@
  *      built-in kinds:     mass spring mass_spring mat layer rock measured rail
  *      statement keywords: tvl frequency bands plugin track spread load
  *                          compare sweep against transfer limit spectrum
- *                          roughness cost choose profile
+ *                          roughness cost choose profile require
  *    nor like a kind another loaded plugin defines; names are unique within
  *    a plugin.
  *  - Parameter values are in SI units. min <= max; a default lies within

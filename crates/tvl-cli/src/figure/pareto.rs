@@ -19,6 +19,9 @@ pub struct Pareto<'a> {
     pub title: &'a str,
     /// Every design that has a cost.
     pub designs: &'a [(f64, f64)],
+    /// Those of `designs` that meet the limit but break a `require`: drawn
+    /// as rings, not dots (empty without requirements).
+    pub broken: &'a [(f64, f64)],
     /// The Pareto front, cheapest first.
     pub front: &'a [(f64, f64)],
     /// The limit, dB(A) (NaN: none).
@@ -32,7 +35,7 @@ pub struct Pareto<'a> {
 /// The figure as SVG of the default size: `designs` and `front` as in [`Pareto`].
 #[cfg(test)]
 pub fn render(title: &str, designs: &[(f64, f64)], front: &[(f64, f64)], limit: f64) -> Result<String, String> {
-    draw(&Pareto { title, designs, front, limit, cheapest: None, size: (style::WIDTH, style::HEIGHT) })
+    draw(&Pareto { title, designs, broken: &[], front, limit, cheapest: None, size: (style::WIDTH, style::HEIGHT) })
 }
 
 /// The range of `values` (and `also`, if finite), or 0 … 1 when none is finite.
@@ -115,8 +118,11 @@ fn draw_into(fig: &Pareto, svg: &mut String) -> Result<Overlay, Box<dyn std::err
         pts.iter().any(|d| d.0 >= a.0 - 4.0 && d.0 <= b.0 + 4.0 && d.1 >= a.1 - 4.0 && d.1 <= b.1 + 4.0)
     };
     // The legend's box: the first corner of the plot where it hides nothing.
-    let entries_n = 2 + fig.limit.is_finite() as usize + fig.cheapest.is_some() as usize;
-    let legend_names = ["design", "Pareto front", "limit", "cheapest that meets the limit"];
+    let broken: Vec<(f64, f64)> = fig.broken.iter().filter(finite).map(|&p| frame.map(p)).collect();
+    let entries_n =
+        2 + fig.limit.is_finite() as usize + fig.cheapest.is_some() as usize + (!broken.is_empty()) as usize;
+    let legend_names =
+        ["design", "Pareto front", "limit", "cheapest that meets the limit", "meets the limit, breaks a requirement"];
     let lw = legend_names.iter().map(|e| style::text_width(e, style::LEGEND_PX)).max().unwrap_or(0) as f64 + 60.0;
     let lh = (style::LEGEND_ROW * entries_n as i32 + 8) as f64;
     let (pl, pr, pt, pb) = (frame.px.0, frame.px.1, frame.py.1, frame.py.0);
@@ -151,7 +157,11 @@ fn draw_into(fig: &Pareto, svg: &mut String) -> Result<Overlay, Box<dyn std::err
         root.draw(&Text::new(label, (spot.0.round() as i32, spot.1.round() as i32), text))?;
     }
     for &d in &dots {
-        overlay.dot(d, style::DOT as f64, style::KEY_GREY);
+        if broken.contains(&d) {
+            overlay.ring(d, style::DOT as f64 + 1.0, style::KEY_GREY, THIN);
+        } else {
+            overlay.dot(d, style::DOT as f64, style::KEY_GREY);
+        }
     }
     overlay.line(&front_page, front_colour, LINE, None);
     for &p in &front {
@@ -209,6 +219,9 @@ fn draw_into(fig: &Pareto, svg: &mut String) -> Result<Overlay, Box<dyn std::err
     if fig.cheapest.is_some() {
         entries.push(("cheapest that meets the limit", best_colour));
     }
+    if !broken.is_empty() {
+        entries.push(("meets the limit, breaks a requirement", style::KEY_GREY));
+    }
     let row = style::LEGEND_ROW;
     let (lx, ly) = (legend_at.0.round() as i32, legend_at.1.round() as i32);
     let (lw, lh) = (lw.round() as i32, lh.round() as i32);
@@ -225,6 +238,9 @@ fn draw_into(fig: &Pareto, svg: &mut String) -> Result<Overlay, Box<dyn std::err
                 let step = vec![(key.0, yc - 5), (key.0 + 15, yc - 5), (key.0 + 15, yc + 5), (key.1, yc + 5)];
                 root.draw(&PathElement::new(step, colour.stroke_width(LINE)))?;
                 root.draw(&Circle::new((key.0 + 15, yc + 5), style::DOT + 1, colour.filled()))?;
+            }
+            _ if text.starts_with("meets the limit") => {
+                root.draw(&Circle::new(((key.0 + key.1) / 2, yc), style::DOT + 1, colour.stroke_width(THIN)))?;
             }
             _ if *text == "limit" => {
                 root.draw(&DashedPathElement::new(vec![(key.0, yc), (key.1, yc)], on, off, colour.stroke_width(LINE)))?;
