@@ -153,16 +153,15 @@ pub fn run(args: &ReportArgs, env: &crate::Env) -> u8 {
         let limit = model.limit.as_ref().map_or(f64::NAN, |l| l.level_dba);
         let cheapest =
             o.cheapest.as_ref().and_then(|d| Some(((d.cost_per_m?, d.total_dba), crate::report::table::describe(d))));
-        let fig =
-            crate::figure::pareto::Pareto {
-                title: &title,
-                designs: &o.sample,
-                broken: &o.broken,
-                front: &line,
-                limit,
-                cheapest,
-                size,
-            };
+        let fig = crate::figure::pareto::Pareto {
+            title: &title,
+            designs: &o.sample,
+            broken: &o.broken,
+            front: &line,
+            limit,
+            cheapest,
+            size,
+        };
         drawn = drawn.and_then(|()| {
             add(
                 Section::Designs,

@@ -612,11 +612,10 @@ fn prepare(src: &Source, model: &Model, ti: usize) -> Result<Prepared, Failure> 
     };
     let hz: Vec<f64> = (0..t0.grid.len()).map(|i| t0.grid.frequency(i)).collect();
     let slot_counts: Vec<usize> = infos.iter().map(|i| i.combos.len()).collect();
-    let requirements =
-        match crate::requirements::Tables::new(&m0, 0, &space, &slot_components, &slot_counts, &hz) {
-            Ok(r) => r,
-            Err(e) => return Err(design_failure(src, model, &texts(designs), &zeros, e)),
-        };
+    let requirements = match crate::requirements::Tables::new(&m0, 0, &space, &slot_components, &slot_counts, &hz) {
+        Ok(r) => r,
+        Err(e) => return Err(design_failure(src, model, &texts(designs), &zeros, e)),
+    };
     let shared = Shared { space, scorer, hz, slots: infos, fixed_cost, priced, limit: limit.level_dba, requirements };
     Ok(Prepared { ti, choices, counts, strides, designs, mode: Mode::Shared(Box::new(shared)) })
 }
@@ -777,7 +776,11 @@ pub fn search_with(
         pareto: sink.front.iter().map(design).collect(),
         all,
         sample: sample.iter().filter_map(|r| Some((r.cost?, r.level))).collect(),
-        broken: sample.iter().filter(|r| !r.pass && r.level <= limit).filter_map(|r| Some((r.cost?, r.level))).collect(),
+        broken: sample
+            .iter()
+            .filter(|r| !r.pass && r.level <= limit)
+            .filter_map(|r| Some((r.cost?, r.level)))
+            .collect(),
         sensitivity,
         requirements: model.requirements.iter().map(|r| r.text.clone()).collect(),
     })

@@ -66,12 +66,7 @@ pub fn met(r: &Requirement, e: &Evaluation) -> Met {
 /// Every requirement of track `ti` of `model` on its track as written.
 pub fn of_track(model: &Model, ti: usize) -> Result<Vec<Met>, SolveError> {
     let t = &model.tracks[ti];
-    model
-        .requirements
-        .iter()
-        .filter(|r| r.track == ti)
-        .map(|r| Ok(met(r, &req::evaluate(t, r, None)?)))
-        .collect()
+    model.requirements.iter().filter(|r| r.track == ti).map(|r| Ok(met(r, &req::evaluate(t, r, None)?))).collect()
 }
 
 /// The requirements of every track of `model` as written: (track index, its results).
@@ -81,6 +76,9 @@ pub fn of_model(model: &Model) -> Result<Vec<(usize, Vec<Met>)>, SolveError> {
         .map(|ti| Ok((ti, of_track(model, ti)?)))
         .collect()
 }
+
+/// A quantity of a design's track: its (smallest, largest) value.
+type Quantity<'a> = dyn Fn(&Track) -> Result<(f64, f64), SolveError> + Sync + 'a;
 
 /// Values of a quantity indexed by the picks of some slots.
 #[derive(Debug, Clone)]
@@ -103,7 +101,7 @@ impl Table {
         space: &Space,
         counts: &[usize],
         keys: Vec<usize>,
-        f: &(dyn Fn(&Track) -> Result<(f64, f64), SolveError> + Sync),
+        f: &Quantity<'_>,
     ) -> Result<Table, SolveError> {
         let mut strides = vec![1usize; keys.len()];
         for k in (0..keys.len().saturating_sub(1)).rev() {

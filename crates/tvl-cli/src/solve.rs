@@ -223,7 +223,10 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
             eprintln!("tvl: --require-limit: a requirement is not met: {}", broken.join("; "));
             if limit.as_ref().is_some_and(|l| !l.all_pass()) {
                 let l = limit.as_ref().expect("checked");
-                eprintln!("tvl: --require-limit: and a track is over the limit of {} dB(A)", number::level(l.limit_dba));
+                eprintln!(
+                    "tvl: --require-limit: and a track is over the limit of {} dB(A)",
+                    number::level(l.limit_dba)
+                );
             }
             1
         }

@@ -39,7 +39,12 @@ type Choice = (&'static str, &'static str, &'static [&'static str], &'static [f6
 const CHOICES: [Choice; 3] = [
     ("ballast", "  layer ballast thickness={} rho=2100kg/m3 E=200MPa damp=15%\n", &["0.45m", "0.6m"], &[0.45, 0.6]),
     ("mat", "  mat mat thickness=85mm s={} damp=15%\n", &["10MN/m3", "24MN/m3", "40MN/m3"], &[0.085, 0.085, 0.085]),
-    ("fill", "  layer fill thickness={} rho=1900kg/m3 E=100MPa damp=15%\n", &["0.8m", "1.2m", "1.6m"], &[0.8, 1.2, 1.6]),
+    (
+        "fill",
+        "  layer fill thickness={} rho=1900kg/m3 E=100MPa damp=15%\n",
+        &["0.8m", "1.2m", "1.6m"],
+        &[0.8, 1.2, 1.6],
+    ),
 ];
 
 const TAIL: &str = "  layer levelling thickness=0.1m rho=2000kg/m3 E=150MPa damp=15%
@@ -110,7 +115,8 @@ fn exhaustive(req: &str, tag: &str) -> Vec<Alone> {
         for b in 0..3 {
             for c in 0..3 {
                 let pick = vec![a, b, c];
-                let (code, j, err) = run(&["solve", "--format", "json"], &design(req, &pick), &format!("{tag}-one.tvl"));
+                let (code, j, err) =
+                    run(&["solve", "--format", "json"], &design(req, &pick), &format!("{tag}-one.tvl"));
                 assert_eq!(code, 0, "{err}");
                 let t = &j["limit"]["tracks"][0];
                 let requirements = j["requirements"][0]["requirements"].as_array().cloned().unwrap_or_default();
@@ -249,7 +255,8 @@ fn the_example_s_requirements_change_its_cheapest_design() {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/optimize.tvl");
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.contains("\n  require deflection(sleeper) <= 5mm\n"));
-    let without: String = text.lines().filter(|l| !l.trim_start().starts_with("require ")).map(|l| l.to_string() + "\n").collect();
+    let without: String =
+        text.lines().filter(|l| !l.trim_start().starts_with("require ")).map(|l| l.to_string() + "\n").collect();
     let (code, j, err) = run(&["optimize", "--format", "json", "--all"], &text, "example.tvl");
     assert_eq!(code, 0, "{err}");
     let (_, free, _) = run(&["optimize", "--format", "json"], &without, "example-free.tvl");

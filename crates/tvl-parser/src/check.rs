@@ -49,8 +49,8 @@ use track::lower_track;
 // as `super::…`.
 use values::{check_range, eval_quantity, eval_value, quantity_of, short, validate, SpanTextHint};
 
-pub use revalue::{revalue, written, NewValue};
 pub use requirements::QUANTITIES as REQUIRED_QUANTITIES;
+pub use revalue::{revalue, written, NewValue};
 pub use sweeps::MAX_SWEEP_POINTS;
 pub use values::{format_value, Values};
 
@@ -609,9 +609,9 @@ fn outside_track(kind: &StmtKind, span: Span) -> Diagnostic {
     Diagnostic::new(Code::Structure, span, format!("{what} stands outside a track"))
         .with_label("outside any track")
         .with_help(
-            "put components, `spread`, `load`, `sweep`, `spectrum`, `roughness`, `cost`, `choose` and `require` inside \
+        "put components, `spread`, `load`, `sweep`, `spectrum`, `roughness`, `cost`, `choose` and `require` inside \
              a block `track NAME { … }`",
-        )
+    )
 }
 
 fn list(mut items: Vec<&str>) -> String {

@@ -445,7 +445,7 @@ impl<'s> Formatter<'s> {
                     None => node.text.clone(),
                 };
                 let mut v = vec![kw.clone(), format!("{}({inside})", quantity.text)];
-                match bound {
+                match bound.as_ref() {
                     crate::syntax::BoundAst::AtMost { value, .. } => v.extend(["<=".into(), quantity_text(value)]),
                     crate::syntax::BoundAst::AtLeast { value, .. } => v.extend([">=".into(), quantity_text(value)]),
                     crate::syntax::BoundAst::In { range, .. } => v.extend(["in".into(), range_text(range)]),

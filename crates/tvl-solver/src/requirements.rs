@@ -169,7 +169,8 @@ pub fn deflection(track: &Track, node: usize, load: f64) -> Result<f64, SolveErr
         let support = rp.support();
         let ks = static_below(support, 0, &track.grid)?;
         let mut work = rp.work()?;
-        let st = work.rail_static(ks).map_err(|m| SolveError::InvalidModel { track: track.name.clone(), message: m })?;
+        let st =
+            work.rail_static(ks).map_err(|m| SolveError::InvalidModel { track: track.name.clone(), message: m })?;
         if node == r {
             return Ok(st.deflection * load);
         }

@@ -43,7 +43,7 @@ fn fig6_nearly_massless_ballast_matches_wettschureck() {
             excitations: Vec::new(),
             costs: Vec::new(),
             choices: Vec::new(),
-        requirements: Vec::new(),
+            requirements: Vec::new(),
         };
         let solution = tvl_solver::solve_model(&model).unwrap();
         let cmp = &solution.comparisons[0];

@@ -29,13 +29,7 @@ fn requirements(w: &mut dyn Write, s: &Solved) -> io::Result<()> {
     for (ti, list) in s.requirements {
         writeln!(w)?;
         let broken = list.iter().filter(|m| !m.pass).count();
-        writeln!(
-            w,
-            "requirements of track {}: {} of {} met",
-            s.track(*ti),
-            list.len() - broken,
-            list.len()
-        )?;
+        writeln!(w, "requirements of track {}: {} of {} met", s.track(*ti), list.len() - broken, list.len())?;
         for m in list {
             writeln!(w, "  {}", crate::requirements::line(m))?;
         }

@@ -48,7 +48,7 @@ pub(super) fn lower_requirements(
             }
             seen.push((key.0, key.1, key.2, s.span));
             let track = tracks.map(|t| &t[ti]);
-            if let Some(r) = lower_one(ti, track, s.span, quantity, node, band.as_ref(), bound, options, cx) {
+            if let Some(r) = lower_one(ti, track, s.span, quantity, node, band.as_deref(), bound, options, cx) {
                 out.push(r);
             }
         }
@@ -178,9 +178,13 @@ fn lower_one(
                 format!("{what} takes no options")
             };
             cx.push(
-                Diagnostic::new(Code::UnknownParam, o.key.span, format!("`require {word}` has no option `{}`", o.key.text))
-                    .with_label("unknown option")
-                    .with_help(help),
+                Diagnostic::new(
+                    Code::UnknownParam,
+                    o.key.span,
+                    format!("`require {word}` has no option `{}`", o.key.text),
+                )
+                .with_label("unknown option")
+                .with_help(help),
             );
             ok = false;
             continue;
@@ -249,9 +253,13 @@ fn lower_one(
     let floor = track.nodes.len() - 1;
     if ni == floor && word != "resonance" {
         cx.push(
-            Diagnostic::new(Code::Structure, node.span, format!("`{}` is the rock: nothing stands below it", node.text))
-                .with_label("the rock's node")
-                .with_help(format!("{what} is of the chain below a node: name a node above the rock")),
+            Diagnostic::new(
+                Code::Structure,
+                node.span,
+                format!("`{}` is the rock: nothing stands below it", node.text),
+            )
+            .with_label("the rock's node")
+            .with_help(format!("{what} is of the chain below a node: name a node above the rock")),
         );
         return None;
     }

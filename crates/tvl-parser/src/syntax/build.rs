@@ -45,8 +45,10 @@ fn quantity(p: Pair<Rule>, base: usize) -> Quantity {
 
 fn range(p: Pair<Rule>, base: usize) -> RangeAst {
     let span = span_of(&p, base);
-    let mut qs =
-        p.into_inner().filter(|q| matches!(q.as_rule(), Rule::quantity | Rule::req_quantity)).map(|q| quantity(q, base));
+    let mut qs = p
+        .into_inner()
+        .filter(|q| matches!(q.as_rule(), Rule::quantity | Rule::req_quantity))
+        .map(|q| quantity(q, base));
     let from = qs.next().expect("grammar: range has two quantities");
     let to = qs.next().expect("grammar: range has two quantities");
     RangeAst { from, to, span }
@@ -222,8 +224,8 @@ pub(super) fn line(kind: LineKind, p: Pair<Rule>, base: usize) -> Line {
             StmtKind::Require {
                 quantity: idents[0].clone(),
                 node: idents[1].clone(),
-                band: find(Rule::req_range).map(|r| range(r, base)),
-                bound,
+                band: find(Rule::req_range).map(|r| Box::new(range(r, base))),
+                bound: Box::new(bound),
                 options: options(inner.iter().cloned(), base),
             }
         }

@@ -136,9 +136,10 @@ pub enum StmtKind {
     Require {
         quantity: Ident,
         node: Ident,
-        /// The frequency range inside the parentheses, if any.
-        band: Option<RangeAst>,
-        bound: BoundAst,
+        /// The frequency range inside the parentheses, if any (boxed, as
+        /// the bound: they would make every statement as big as this one).
+        band: Option<Box<RangeAst>>,
+        bound: Box<BoundAst>,
         options: Vec<Opt>,
     },
     /// `profile NAME table 0m=120MPa …` or `profile NAME law E_ref=… …`: Young's
