@@ -97,12 +97,7 @@ impl Table {
 
     /// The table of `f` over the slots `keys` of `space` (the other slots at
     /// their first alternative), computed in parallel.
-    fn build(
-        space: &Space,
-        counts: &[usize],
-        keys: Vec<usize>,
-        f: &Quantity<'_>,
-    ) -> Result<Table, SolveError> {
+    fn build(space: &Space, counts: &[usize], keys: Vec<usize>, f: &Quantity<'_>) -> Result<Table, SolveError> {
         let mut strides = vec![1usize; keys.len()];
         for k in (0..keys.len().saturating_sub(1)).rev() {
             strides[k] = strides[k + 1] * counts[keys[k + 1]];
