@@ -77,33 +77,44 @@ pub fn of_model(model: &Model) -> Result<Vec<(usize, Vec<Met>)>, SolveError> {
         .collect()
 }
 
-/// A quantity of a design's track: its (smallest, largest) value.
-type Quantity<'a> = dyn Fn(&Track) -> Result<(f64, f64), SolveError> + Sync + 'a;
+/// The quantities of some requirements on a design's track: per
+/// requirement its (smallest, largest) value.
+type Quantities<'a> = dyn Fn(&Track) -> Result<Vec<(f64, f64)>, SolveError> + Sync + 'a;
 
-/// Values of a quantity indexed by the picks of some slots.
+/// Values of some quantities indexed by the picks of some slots: one
+/// design's track built (and one plan stamped) per combination of those
+/// slots' alternatives, whatever the number of quantities.
 #[derive(Debug, Clone)]
 struct Table {
-    /// (index among the given slots, stride) of each slot the value depends on.
+    /// (index among the given slots, stride) of each slot the values depend on.
     keys: Vec<(usize, usize)>,
-    /// (smallest, largest) value per combination.
+    /// Quantities per combination.
+    width: usize,
+    /// (smallest, largest) per combination and quantity.
     values: Vec<(f64, f64)>,
 }
 
 impl Table {
-    fn at(&self, picks: &[usize]) -> (f64, f64) {
+    fn at(&self, picks: &[usize], k: usize) -> (f64, f64) {
         let i: usize = self.keys.iter().map(|&(s, stride)| picks[s] * stride).sum();
-        self.values[i]
+        self.values[i * self.width + k]
     }
 
-    /// The table of `f` over the slots `keys` of `space` (the other slots at
-    /// their first alternative), computed in parallel.
-    fn build(space: &Space, counts: &[usize], keys: Vec<usize>, f: &Quantity<'_>) -> Result<Table, SolveError> {
+    /// The table of `f` (`width` quantities) over the slots `keys` of
+    /// `space` (the other slots at their first alternative), in parallel.
+    fn build(
+        space: &Space,
+        counts: &[usize],
+        keys: Vec<usize>,
+        width: usize,
+        f: &Quantities<'_>,
+    ) -> Result<Table, SolveError> {
         let mut strides = vec![1usize; keys.len()];
         for k in (0..keys.len().saturating_sub(1)).rev() {
             strides[k] = strides[k + 1] * counts[keys[k + 1]];
         }
         let total: usize = keys.iter().map(|&s| counts[s]).product();
-        let values = (0..total)
+        let rows = (0..total)
             .into_par_iter()
             .map(|i| {
                 let mut picks = vec![0; counts.len()];
@@ -113,17 +124,17 @@ impl Table {
                 f(&space.track(&picks))
             })
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(Table { keys: keys.into_iter().zip(strides).collect(), values })
+        Ok(Table { keys: keys.into_iter().zip(strides).collect(), width, values: rows.into_iter().flatten().collect() })
     }
 }
 
 #[derive(Debug, Clone)]
 enum Lookup {
-    /// The value is the table's.
-    Value(Table),
-    /// A deflection: the load (a fixed one, or a table of the default load)
-    /// times the deflection per newton (a table).
-    Deflection { load: Result<f64, Table>, per_newton: Table },
+    /// The value is quantity `k` of table `t`.
+    Value { t: usize, k: usize },
+    /// A deflection: the load (a fixed one, or quantity `k` of table `t`)
+    /// times the deflection per newton (quantity `k` of table `t`).
+    Deflection { load: Result<f64, (usize, usize)>, t: usize, k: usize },
     /// The resonance: from the design's floor spectra.
     Resonance,
 }
@@ -132,14 +143,26 @@ enum Lookup {
 #[derive(Debug, Clone)]
 pub struct Tables {
     requirements: Vec<(Requirement, Lookup)>,
+    tables: Vec<Table>,
     hz: Vec<f64>,
+}
+
+/// What a table computes for one requirement on a design's track.
+#[derive(Debug, Clone)]
+enum Of {
+    Height,
+    Static,
+    Dynamic(Vec<f64>),
+    PerNewton,
+    Load,
 }
 
 impl Tables {
     /// The tables of the requirements of track `ti` of `model` over
     /// `space`, whose given slots sit at `components` (indices into the
     /// track's components) with `counts` alternatives each. `None` when
-    /// the track has no requirement.
+    /// the track has no requirement. The requirements that depend on the
+    /// same slots share one table.
     pub fn new(
         model: &Model,
         ti: usize,
@@ -153,8 +176,22 @@ impl Tables {
             return Ok(None);
         }
         let base = space.base();
-        let mut out = Vec::new();
-        for r in reqs {
+        let rail = tvl_solver::rail_track::of(base).map(|(ri, _)| ri);
+        // Per table: its slots and what it computes (node name, quantity).
+        let mut groups: Vec<(Vec<usize>, Vec<(String, Of)>)> = Vec::new();
+        let mut place = |keys: Vec<usize>, node: &str, of: Of| -> (usize, usize) {
+            let t = match groups.iter().position(|g| g.0 == keys) {
+                Some(t) => t,
+                None => {
+                    groups.push((keys, Vec::new()));
+                    groups.len() - 1
+                }
+            };
+            groups[t].1.push((node.to_string(), of));
+            (t, groups[t].1.len() - 1)
+        };
+        let mut lookups = Vec::new();
+        for r in &reqs {
             let node = req::node_index(base, &r.node)?;
             // The first component of the chain below the node (the layer a
             // slice node lies in), and the top of what its value depends on.
@@ -163,7 +200,6 @@ impl Tables {
             if let Some(s) = &base.spread {
                 from = from.min(s.before_component);
             }
-            let rail = tvl_solver::rail_track::of(base).map(|(ri, _)| ri);
             if let Some(ri) = rail {
                 from = from.min(ri);
             }
@@ -174,45 +210,71 @@ impl Tables {
                     None => components[s] <= below,
                 })
                 .collect();
-            let name = r.node.clone();
-            let at = move |t: &Track| req::node_index(t, &name);
             let lookup = match r.quantity {
                 Required::Resonance => Lookup::Resonance,
-                Required::Height => Lookup::Value(Table::build(space, counts, lower, &|t| {
-                    let h = req::height(t, at(t)?);
-                    Ok((h, h))
-                })?),
-                Required::Stiffness { band: None } => Lookup::Value(Table::build(space, counts, lower, &|t| {
-                    let k = req::static_stiffness(t, at(t)?)?;
-                    Ok((k, k))
-                })?),
+                Required::Height => {
+                    let (t, k) = place(lower, &r.node, Of::Height);
+                    Lookup::Value { t, k }
+                }
+                Required::Stiffness { band: None } => {
+                    let (t, k) = place(lower, &r.node, Of::Static);
+                    Lookup::Value { t, k }
+                }
                 Required::Stiffness { band: Some((a, b)) } => {
                     let band: Vec<f64> = hz.iter().copied().filter(|f| *f >= a && *f <= b).collect();
-                    Lookup::Value(Table::build(space, counts, lower, &|t| {
-                        let k = req::dynamic_stiffness(t, at(t)?, &band)?;
-                        let m = k.iter().map(|k| k.norm());
-                        Ok((m.clone().fold(f64::INFINITY, f64::min), m.fold(f64::NEG_INFINITY, f64::max)))
-                    })?)
+                    let (t, k) = place(lower, &r.node, Of::Dynamic(band));
+                    Lookup::Value { t, k }
                 }
                 Required::Deflection { load } => {
                     let load = match load {
                         Some(p) => Ok(p),
-                        None => Err(Table::build(space, counts, upper, &|t| {
-                            let p = req::static_load(t, at(t)?);
-                            Ok((p, p))
-                        })?),
+                        None => Err(place(upper, &r.node, Of::Load)),
                     };
-                    // The deflection per newton of load: 1/k without a rail.
-                    let per_newton = Table::build(space, counts, lower, &|t| {
-                        let d = req::deflection(t, at(t)?, 1.0)?;
-                        Ok((d, d))
-                    })?;
-                    Lookup::Deflection { load, per_newton }
+                    let (t, k) = place(lower, &r.node, Of::PerNewton);
+                    Lookup::Deflection { load, t, k }
                 }
             };
-            out.push((r.clone(), lookup));
+            lookups.push(lookup);
         }
-        Ok(Some(Tables { requirements: out, hz: hz.to_vec() }))
+        let mut tables = Vec::with_capacity(groups.len());
+        for (keys, what) in groups {
+            let width = what.len();
+            tables.push(Table::build(space, counts, keys, width, &|t: &Track| {
+                // One plan per design's track, for every quantity of the
+                // table (a track with a rail is cut by the solver's own path).
+                let plan = if rail.is_none() { Some(tvl_solver::Plan::new(t)?) } else { None };
+                what.iter()
+                    .map(|(name, of)| {
+                        let node = req::node_index(t, name)?;
+                        let v = match (of, &plan) {
+                            (Of::Height, _) => req::height(t, node),
+                            (Of::Load, _) => req::static_load(t, node),
+                            (Of::Static, Some(p)) => req::static_below(p, node, &t.grid)?,
+                            (Of::PerNewton, Some(p)) => 1.0 / req::static_below(p, node, &t.grid)?,
+                            (Of::Static, None) => req::static_stiffness(t, node)?,
+                            (Of::PerNewton, None) => req::deflection(t, node, 1.0)?,
+                            (Of::Dynamic(band), plan) => {
+                                let k = match plan {
+                                    Some(p) => band
+                                        .iter()
+                                        .map(|&f| req::dynamic_below(p, node, std::f64::consts::TAU * f, f))
+                                        .collect::<Result<Vec<_>, _>>()?,
+                                    None => req::dynamic_stiffness(t, node, band)?,
+                                };
+                                let m = k.iter().map(|k| k.norm());
+                                return Ok((
+                                    m.clone().fold(f64::INFINITY, f64::min),
+                                    m.fold(f64::NEG_INFINITY, f64::max),
+                                ));
+                            }
+                        };
+                        Ok((v, v))
+                    })
+                    .collect()
+            })?);
+        }
+        let requirements = reqs.into_iter().cloned().zip(lookups).collect();
+        Ok(Some(Tables { requirements, tables, hz: hz.to_vec() }))
     }
 
     /// Whether the track has a resonance requirement (so that a design's
@@ -246,14 +308,14 @@ impl Tables {
     ) -> impl Iterator<Item = (&'a Requirement, Evaluation)> + 'a {
         self.requirements.iter().map(move |(r, l)| {
             let (lo, hi) = match l {
-                Lookup::Value(t) => t.at(picks),
+                Lookup::Value { t, k } => self.tables[*t].at(picks, *k),
                 Lookup::Resonance => (resonance, resonance),
-                Lookup::Deflection { load, per_newton } => {
+                Lookup::Deflection { load, t, k } => {
                     let p = match load {
                         Ok(p) => *p,
-                        Err(t) => t.at(picks).0,
+                        Err((lt, lk)) => self.tables[*lt].at(picks, *lk).0,
                     };
-                    let d = per_newton.at(picks).0 * p;
+                    let d = self.tables[*t].at(picks, *k).0 * p;
                     (d, d)
                 }
             };

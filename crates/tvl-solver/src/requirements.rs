@@ -245,7 +245,7 @@ fn static_matrix(e: &Element, grid: &tvl_ir::Grid) -> Result<[[f64; 2]; 2], Solv
 
 /// The static stiffness below node `node` of a plan: its elements' static
 /// matrices condensed from the fixed rock up to the node.
-pub(crate) fn static_below(plan: &Plan, node: usize, grid: &tvl_ir::Grid) -> Result<f64, SolveError> {
+pub fn static_below(plan: &Plan, node: usize, grid: &tvl_ir::Grid) -> Result<f64, SolveError> {
     let elements = by_top(plan);
     let n = plan.len();
     let mut acc = f64::INFINITY;
@@ -272,7 +272,7 @@ pub(crate) fn static_below(plan: &Plan, node: usize, grid: &tvl_ir::Grid) -> Res
 
 /// K(ω) below node `node` of a plan: the complex element stiffnesses (and
 /// the node masses below the node) condensed from the floor up.
-pub(crate) fn dynamic_below(plan: &Plan, node: usize, omega: f64, hz: f64) -> Result<Complex64, SolveError> {
+pub fn dynamic_below(plan: &Plan, node: usize, omega: f64, hz: f64) -> Result<Complex64, SolveError> {
     let elements = by_top(plan);
     let masses = plan.node_masses();
     let n = plan.len();
