@@ -152,3 +152,34 @@ fn the_resonance_is_the_peak_of_the_floor_force() {
     assert!((e.value - f0).abs() <= 0.1, "{} Hz against {f0} Hz", e.value);
     assert!(e.pass);
 }
+
+/// With a rail: at the rail, the beam on its supports of static stiffness
+/// K_s = 1/(1/k_pad + 1/k_bed) (continuous: the Winkler beam's
+/// δ = Pβ/(2k), k = K_s/spacing, β = (k/4EI)^¼); at the sleeper, the share of
+/// the load its support carries over the stiffness below it.
+#[test]
+fn the_rail_deflects_as_a_beam_on_its_supports() {
+    let (kp, kb, ei, d): (f64, f64, f64, f64) = (250e6, 80e6, 6.4e6, 0.6);
+    let m = load(&format!(
+        "tvl 1\ntrack t {{\n  mass_spring wheel mass=600kg k=1.4GN/m\n  rail rail EI=6.4MN*m2 mass=60kg/m spacing=0.6m \
+         loss=2%\n  spring pad k={kp}N/m damp=10%\n  mass sleeper mass=150kg\n  spring bed k={kb}N/m damp=10%\n  \
+         spread area=1m2\n  rock floor rho=2700kg/m3 cp=5000m/s\n  load wheel 1kN\n  \
+         require deflection(rail) <= 5mm load=100kN\n  require deflection(sleeper) <= 5mm load=100kN\n}}\n"
+    ));
+    let ks = 1.0 / (1.0 / kp + 1.0 / kb);
+    let k = ks / d;
+    let beta = (k / (4.0 * ei)).powf(0.25);
+    let winkler = 100e3 * beta / (2.0 * k);
+    let e = eval(&m, 0);
+    close(e.value, winkler, 1e-6);
+    // The sleeper: its share of the load over the bed, below the rail's deflection.
+    let s = eval(&m, 1).value;
+    assert!(s > 0.0 && s < e.value, "{s} against {}", e.value);
+    let share = s * kb / 100e3;
+    assert!(share > 0.0 && share < 1.0, "{share}");
+    // The default load: the vehicle's masses above the rail.
+    let mut r = m.requirements[0].clone();
+    r.quantity = tvl_parser::ir::Required::Deflection { load: None };
+    let d = req::evaluate(&m.tracks[0], &r, None).unwrap().value;
+    close(d, winkler / 100e3 * 600.0 * GRAVITY, 1e-6);
+}
