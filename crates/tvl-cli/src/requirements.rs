@@ -147,6 +147,10 @@ pub struct Tables {
     hz: Vec<f64>,
 }
 
+/// One table to build: the slots it depends on, and per quantity the node
+/// (by name) and what it computes there.
+type Group = (Vec<usize>, Vec<(String, Of)>);
+
 /// What a table computes for one requirement on a design's track.
 #[derive(Debug, Clone)]
 enum Of {
@@ -178,7 +182,7 @@ impl Tables {
         let base = space.base();
         let rail = tvl_solver::rail_track::of(base).map(|(ri, _)| ri);
         // Per table: its slots and what it computes (node name, quantity).
-        let mut groups: Vec<(Vec<usize>, Vec<(String, Of)>)> = Vec::new();
+        let mut groups: Vec<Group> = Vec::new();
         let mut place = |keys: Vec<usize>, node: &str, of: Of| -> (usize, usize) {
             let t = match groups.iter().position(|g| g.0 == keys) {
                 Some(t) => t,
