@@ -61,6 +61,13 @@ pub fn run(args: &ReportArgs, env: &crate::Env) -> u8 {
     };
     let limit = tvl_solver::levels::assess_model(model, &solution);
     let excited = tvl_solver::levels::excited_model(model, &solution);
+    let requirements = match crate::requirements::of_model(model) {
+        Ok(r) => r,
+        Err(e) => {
+            solve_error::report(&src, &e);
+            return 1;
+        }
+    };
     let solved = Solved {
         name: &src.name,
         model,
@@ -69,6 +76,7 @@ pub fn run(args: &ReportArgs, env: &crate::Env) -> u8 {
         sweeps: &sweeps,
         limit: limit.as_ref(),
         excited: &excited,
+        requirements: &requirements,
     };
     let file = Path::new(&src.name).file_name().map_or(src.name.clone(), |n| n.to_string_lossy().into_owned());
 
@@ -145,8 +153,15 @@ pub fn run(args: &ReportArgs, env: &crate::Env) -> u8 {
         let limit = model.limit.as_ref().map_or(f64::NAN, |l| l.level_dba);
         let cheapest =
             o.cheapest.as_ref().and_then(|d| Some(((d.cost_per_m?, d.total_dba), crate::report::table::describe(d))));
-        let fig =
-            crate::figure::pareto::Pareto { title: &title, designs: &o.sample, front: &line, limit, cheapest, size };
+        let fig = crate::figure::pareto::Pareto {
+            title: &title,
+            designs: &o.sample,
+            broken: &o.broken,
+            front: &line,
+            limit,
+            cheapest,
+            size,
+        };
         drawn = drawn.and_then(|()| {
             add(
                 Section::Designs,

@@ -123,6 +123,8 @@ struct Eval {
     cost: Option<f64>,
     level: f64,
     pass: bool,
+    /// As [`Rec`] has it (NaN unless a requirement needs it).
+    resonance: f64,
 }
 
 /// A trial: the discrete value indices (per position; a range's entry is
@@ -187,6 +189,14 @@ impl Cont {
         m
     }
 
+    /// The model whose track has every discrete value and, per range, the
+    /// values evaluated ([`Cont::values`]): the model the outputs' design
+    /// indices refer to, for checking one of those designs as its own text.
+    pub(super) fn evaluated(&self, model: &Model) -> Model {
+        let keep: Vec<Vec<usize>> = self.counts.iter().map(|&n| (0..n).collect()).collect();
+        self.derive(model, &keep, &self.values)
+    }
+
     /// A range's grid of `n` values, the ends as written, each rounded as written.
     fn grid(&self, q: usize, n: usize) -> Vec<f64> {
         let r = &self.ranges[q];
@@ -240,7 +250,7 @@ impl Trials<'_> {
                     None => orig[j] = keep[j][idx[j]],
                 }
             }
-            out.push((key(&orig, &at), Eval { cost: r.cost, level: r.level, pass: r.pass }));
+            out.push((key(&orig, &at), Eval { cost: r.cost, level: r.level, pass: r.pass, resonance: r.resonance }));
         }
         Ok(out)
     }
@@ -548,7 +558,15 @@ pub(super) fn search(
     for (k, e) in &points {
         let index = index_of(&k.0, &k.1);
         compliant += u64::from(e.pass);
-        sink.offer(Rec { track: ti, order: order + index, index, cost: e.cost, level: e.level, pass: e.pass });
+        sink.offer(Rec {
+            track: ti,
+            order: order + index,
+            index,
+            cost: e.cost,
+            level: e.level,
+            pass: e.pass,
+            resonance: e.resonance,
+        });
     }
     let mut answers = Sink::new(Keep { top: keep.top.max(1), all: false }, u64::MAX, bands);
     let mut none_compliant = 0u64;
@@ -560,7 +578,15 @@ pub(super) fn search(
         let bits: Vec<u64> = b.iter().map(|x| x.to_bits()).collect();
         let e = done[&(s.idx.clone(), bits.clone())];
         let index = index_of(&s.idx, &bits);
-        answers.offer(Rec { track: ti, order: order + index, index, cost: e.cost, level: e.level, pass: e.pass });
+        answers.offer(Rec {
+            track: ti,
+            order: order + index,
+            index,
+            cost: e.cost,
+            level: e.level,
+            pass: e.pass,
+            resonance: e.resonance,
+        });
     }
     let best = answers.shortlist.first().copied();
     let mut shortlist = answers.shortlist;
