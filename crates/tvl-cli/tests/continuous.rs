@@ -377,3 +377,22 @@ fn the_refusal_counts_the_bisection_steps() {
     assert!(err.contains("tvl::too_large") && err.contains("86400 designs"), "{err}");
     assert!(err.contains("more than the limit of 1 h"), "{err}");
 }
+
+/// A range beside `require` statements: the requirements take part in every
+/// trial's compliance, and each reported design carries their values (a
+/// design of the evaluated values checked as its own text).
+#[test]
+fn requirements_hold_for_the_continuous_answer() {
+    let example = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/optimize.tvl")).unwrap();
+    assert!(example.contains("require deflection(sleeper)"), "the example has its requirements");
+    let text = example.replace(DISCRETE_FILL, CONTINUOUS_FILL);
+    let (code, j, _, err) = run(&["optimize", "--format", "json"], &text, "cont-require.tvl");
+    assert_eq!(code, 0, "{err}");
+    let cheapest = &j["cheapest"];
+    let reqs = cheapest["requirements"].as_array().expect("the cheapest design's requirements");
+    assert!(!reqs.is_empty());
+    assert!(reqs.iter().all(|r| r["pass"] == true), "{reqs:?}");
+    for d in j["shortlist"].as_array().unwrap() {
+        assert!(d["requirements"].as_array().unwrap().iter().all(|r| r["pass"] == true), "{d}");
+    }
+}
