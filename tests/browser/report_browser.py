@@ -350,7 +350,7 @@ def check_page(browser, html_path, sol, shot_path, designs=None):
             row = got.get(a["track"])
             if row is None or row[1] != level(a["total_dba"]):
                 problems.append(f"room total of {a['track']}: page {row}, JSON {level(a['total_dba'])}")
-        if f"{level(lim['limit_dba'])} dB(A)" not in text:
+        if lim["limit_dba"] is not None and f"{level(lim['limit_dba'])} dB(A)" not in text:
             problems.append("the limit is not in the page")
     for si, sw in enumerate(sol.get("sweeps", [])):
         floor = tables.get(f"sweep-{si}-floor")

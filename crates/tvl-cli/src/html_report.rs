@@ -59,7 +59,7 @@ pub fn run(args: &ReportArgs, env: &crate::Env) -> u8 {
             return 1;
         }
     };
-    let limit = tvl_solver::levels::assess_model(model, &solution);
+    let limits = tvl_solver::levels::assess_model(model, &solution);
     let excited = tvl_solver::levels::excited_model(model, &solution);
     let solved = Solved {
         name: &src.name,
@@ -67,7 +67,7 @@ pub fn run(args: &ReportArgs, env: &crate::Env) -> u8 {
         tree: &src.checked.tree,
         solution: &solution,
         sweeps: &sweeps,
-        limit: limit.as_ref(),
+        limits: &limits,
         excited: &excited,
     };
     let file = Path::new(&src.name).file_name().map_or(src.name.clone(), |n| n.to_string_lossy().into_owned());
@@ -124,7 +124,7 @@ pub fn run(args: &ReportArgs, env: &crate::Env) -> u8 {
             .any(|i| matches!(i, Item::Stmt(Stmt { kind: StmtKind::Choose { .. } | StmtKind::ChooseAs { .. }, .. }))),
         Item::Stmt(_) => false,
     });
-    let designs = if has_choose && model.limit.is_some() {
+    let designs = if has_choose && !model.limits.is_empty() {
         match optimize::search_with(&src, model, optimize::Keep { top: 10, all: false }, &|_, _, _| {}) {
             Ok(d) => Some(d),
             Err(_) => {
@@ -140,13 +140,9 @@ pub fn run(args: &ReportArgs, env: &crate::Env) -> u8 {
         None
     };
     if let Some(o) = &designs {
-        let line: Vec<(f64, f64)> = o.pareto.iter().filter_map(|d| Some((d.cost_per_m?, d.total_dba))).collect();
         let title = format!("Designs: cost against room level — {file}");
-        let limit = model.limit.as_ref().map_or(f64::NAN, |l| l.level_dba);
-        let cheapest =
-            o.cheapest.as_ref().and_then(|d| Some(((d.cost_per_m?, d.total_dba), crate::report::table::describe(d))));
-        let fig =
-            crate::figure::pareto::Pareto { title: &title, designs: &o.sample, front: &line, limit, cheapest, size };
+        let data = optimize::FigureData::of(o);
+        let fig = data.pareto(&title, size);
         drawn = drawn.and_then(|()| {
             add(
                 Section::Designs,

@@ -28,7 +28,8 @@ use rayon::prelude::*;
 use serde::Serialize;
 use tvl_parser::ir::{Component, ExcitationKind, Model};
 use tvl_parser::{Code, Diagnostic, Plugins};
-use tvl_solver::search::{self, Scorer, Slot, Space};
+use tvl_solver::search::{self, Criterion, Scorer, Slot, Space};
+use tvl_solver::Floor;
 
 use crate::files::{self, Source};
 use crate::{figure, report};
@@ -106,9 +107,51 @@ pub struct Design {
     /// `COMPONENT.PARAM` → value as written, per `choose` of the track.
     pub choices: Vec<(String, String)>,
     pub cost_per_m: Option<f64>,
+    /// The governing receiver's A-weighted level under its governing
+    /// excitation, dB(A).
     pub total_dba: f64,
+    /// The governing receiver's limit − level of its criterion nearest to
+    /// failing (its dB(A) total or a band), dB, before the safety margin.
+    pub margin_db: f64,
+    /// Every receiver's every criterion under every excitation holds with its
+    /// safety margin.
+    pub pass: bool,
+    /// The governing receiver: the one whose nearest criterion is the most
+    /// over (or least under) its limit − safety margin.
+    pub receiver: String,
+    /// The excitation that governs that receiver (null: the track's loads).
+    pub excitation: Option<String>,
+    /// level − (limit − safety margin) of the governing criterion, dB: at most
+    /// zero passes (up to rounding; `pass` is exact). The Pareto front is cost
+    /// against this.
+    pub exceedance_db: f64,
+    /// Per receiver (file order): its worst excitation's level and margin, and pass.
+    pub receivers: Vec<DesignReceiver>,
+}
+
+/// One receiver's verdict on a design: under its worst excitation (the
+/// smallest margin; the first of equals).
+#[derive(Debug, Clone, Serialize)]
+pub struct DesignReceiver {
+    pub receiver: String,
+    /// The governing excitation (null: the track's loads).
+    pub excitation: Option<String>,
+    pub total_dba: f64,
+    /// limit − level of the nearest criterion, dB, before the safety margin.
     pub margin_db: f64,
     pub pass: bool,
+}
+
+/// A receiver as `tvl optimize` applies it.
+#[derive(Debug, Clone, Serialize)]
+pub struct ReceiverLimit {
+    pub receiver: String,
+    pub transfer: String,
+    pub transfer_method: String,
+    pub limit_dba: Option<f64>,
+    /// Per band (nominal Hz, limit on the unweighted L_p in dB), if given.
+    pub band_limits: Vec<(f64, f64)>,
+    pub safety_margin_db: f64,
 }
 
 /// How the level and the cost move across the values of one `choose`, the
@@ -138,7 +181,12 @@ pub struct SensitivityValue {
 /// Everything one search gives the outputs.
 #[derive(Debug, Clone)]
 pub struct Outcome {
+    /// The first receiver's dB(A) limit (NaN: none).
     pub limit_dba: f64,
+    /// Every receiver's limit, file order.
+    pub receivers: Vec<ReceiverLimit>,
+    /// Whether a track has several excitations (the worst of which governs).
+    pub several_excitations: bool,
     /// Designs evaluated.
     pub designs: u64,
     /// Designs that meet the limit.
@@ -152,6 +200,8 @@ pub struct Outcome {
     pub all: Option<Vec<Design>>,
     /// (cost, level) of a regular sample of the designs, for the figure.
     pub sample: Vec<(f64, f64)>,
+    /// (cost, governing exceedance) of the same sample.
+    pub sample_exceedance: Vec<(f64, f64)>,
     /// Per `choose` of the optimum's track (the cheapest compliant design,
     /// else the quietest), how level and cost move over its values.
     pub sensitivity: Vec<Sensitivity>,
@@ -195,7 +245,7 @@ pub fn run(args: &OptimizeArgs, env: &crate::Env) -> u8 {
         Err(code) => return code,
     };
     let model = src.checked.model.as_ref().expect("load_model returns a checked model");
-    if model.limit.is_none() {
+    if model.limits.is_empty() {
         eprintln!("tvl: {}: `tvl optimize` needs a `limit` statement (e.g. `limit 32dBA transfer=NAME`)", src.name);
         return 2;
     }
@@ -230,20 +280,11 @@ pub fn run(args: &OptimizeArgs, env: &crate::Env) -> u8 {
         }
     };
     if let Some(path) = &args.plot {
-        let line: Vec<(f64, f64)> = outcome.pareto.iter().filter_map(|d| Some((d.cost_per_m?, d.total_dba))).collect();
         let file =
             std::path::Path::new(&src.name).file_name().map_or(src.name.clone(), |n| n.to_string_lossy().into_owned());
         let title = format!("Designs: cost against room level — {file}");
-        let cheapest =
-            outcome.cheapest.as_ref().and_then(|d| Some(((d.cost_per_m?, d.total_dba), report::table::describe(d))));
-        let fig = figure::pareto::Pareto {
-            title: &title,
-            designs: &outcome.sample,
-            front: &line,
-            limit: outcome.limit_dba,
-            cheapest,
-            size: (figure::style::WIDTH, figure::style::HEIGHT),
-        };
+        let data = FigureData::of(&outcome);
+        let fig = data.pareto(&title, (figure::style::WIDTH, figure::style::HEIGHT));
         let written = figure::pareto::draw(&fig)
             .map_err(|e| format!("cannot draw the figure: {e}"))
             .and_then(|svg| figure::export::write(path, &svg, "--plot"));
@@ -252,25 +293,27 @@ pub fn run(args: &OptimizeArgs, env: &crate::Env) -> u8 {
             return 2;
         }
     }
-    let transfer = model.limit.as_ref().map(|l| &model.transfers[l.transfer]);
-    let long =
-        (outcome.limit_dba, transfer.map_or("", |t| t.name.as_str()), transfer.map_or("", |t| t.method.as_str()));
     let result = match args.format {
         Format::Xlsx => {
             let input = report::xlsx::Input { name: &src.name, text: &src.text, command: "optimize" };
             let path = args.output.as_deref().expect("refused above without --output");
-            report::xlsx::optimize(long, &outcome, &input)
-                .and_then(|book| output::write_atomic(path, |w| w.write_all(&book)))
+            report::xlsx::optimize(&outcome, &input).and_then(|book| output::write_atomic(path, |w| w.write_all(&book)))
         }
         _ => output::emit(args.output.as_deref(), |w| match args.format {
             Format::Table => report::table::optimize(w, &src.name, &outcome),
             Format::Json => report::json::optimize(w, &outcome),
-            Format::Csv | Format::Xlsx => report::csv::optimize(w, long, &outcome),
+            Format::Csv | Format::Xlsx => report::csv::optimize(w, &outcome),
         }),
     };
     match result {
         Ok(()) if args.require_limit && outcome.cheapest.is_none() => {
-            eprintln!("tvl: {}: no design meets the limit of {} dB(A)", src.name, outcome.limit_dba);
+            let limits: Vec<String> = outcome.receivers.iter().map(describe_limit).collect();
+            eprintln!(
+                "tvl: {}: no design meets the limit{} {}",
+                src.name,
+                if limits.len() == 1 { "" } else { "s" },
+                limits.join("; ")
+            );
             1
         }
         Ok(()) => 0,
@@ -279,6 +322,96 @@ pub fn run(args: &OptimizeArgs, env: &crate::Env) -> u8 {
             2
         }
     }
+}
+
+/// What the Pareto figure of an outcome draws. With one receiver that has a
+/// dB(A) limit alone, cost against its room level and the line at limit −
+/// margin; otherwise cost against the governing exceedance (level − (limit
+/// − margin) of the criterion nearest to failing, over every receiver and
+/// band) and the line at zero: the quantity the front is of.
+pub struct FigureData {
+    pub designs: Vec<(f64, f64)>,
+    pub front: Vec<(f64, f64)>,
+    pub limit: f64,
+    pub cheapest: Option<((f64, f64), String)>,
+    pub y_title: &'static str,
+    pub unit: &'static str,
+    pub limit_label: String,
+}
+
+impl FigureData {
+    pub fn of(o: &Outcome) -> FigureData {
+        let simple = match o.receivers.as_slice() {
+            [r] => r.band_limits.is_empty() && r.limit_dba.is_some(),
+            _ => false,
+        };
+        let y = |d: &Design| if simple { d.total_dba } else { d.exceedance_db };
+        let front = o.pareto.iter().filter_map(|d| Some((d.cost_per_m?, y(d)))).collect();
+        let cheapest = o.cheapest.as_ref().and_then(|d| Some(((d.cost_per_m?, y(d)), report::table::describe(d))));
+        if simple {
+            let r = &o.receivers[0];
+            let l = r.limit_dba.unwrap_or(f64::NAN);
+            let limit_label = if r.safety_margin_db == 0.0 {
+                format!("limit {} dB(A)", crate::number::level(l))
+            } else {
+                format!(
+                    "limit {} dB(A) − margin {} dB",
+                    crate::number::level(l),
+                    crate::number::level(r.safety_margin_db)
+                )
+            };
+            FigureData {
+                designs: o.sample.clone(),
+                front,
+                limit: l - r.safety_margin_db,
+                cheapest,
+                y_title: figure::pareto::ROOM_LEVEL,
+                unit: "dB(A)",
+                limit_label,
+            }
+        } else {
+            FigureData {
+                designs: o.sample_exceedance.clone(),
+                front,
+                limit: if o.receivers.is_empty() { f64::NAN } else { 0.0 },
+                cheapest,
+                y_title: figure::pareto::EXCEEDANCE,
+                unit: "dB over",
+                limit_label: "limit − margin, every receiver".to_string(),
+            }
+        }
+    }
+
+    pub fn pareto<'a>(&'a self, title: &'a str, size: (u32, u32)) -> figure::pareto::Pareto<'a> {
+        figure::pareto::Pareto {
+            title,
+            designs: &self.designs,
+            front: &self.front,
+            limit: self.limit,
+            y_title: self.y_title,
+            unit: self.unit,
+            limit_label: self.limit_label.clone(),
+            cheapest: self.cheapest.clone(),
+            size,
+        }
+    }
+}
+
+/// A receiver's limit in words: `32 dB(A)`, `of receiver bedroom: 32 dB(A)
+/// and per band, margin 3 dB`.
+pub fn describe_limit(r: &ReceiverLimit) -> String {
+    let mut parts = Vec::new();
+    if let Some(l) = r.limit_dba {
+        parts.push(format!("{} dB(A)", l));
+    }
+    if !r.band_limits.is_empty() {
+        parts.push("per band".to_string());
+    }
+    let mut s = format!("of receiver {}: {}", r.receiver, parts.join(" and "));
+    if r.safety_margin_db != 0.0 {
+        s.push_str(&format!(", margin {} dB", r.safety_margin_db));
+    }
+    s
 }
 
 /// Why [`search`] found no designs.
@@ -313,15 +446,56 @@ struct Rec {
     order: u64,
     index: u64,
     cost: Option<f64>,
+    /// The governing receiver's level, dB(A).
     level: f64,
+    /// Every criterion holds (the AND of every receiver's pass).
     pass: bool,
+    /// level − (limit − margin) of the governing criterion, dB.
+    exceed: f64,
+    /// Where the per-receiver verdicts of this design start in its sink's
+    /// `seen` ([`NOT_SEEN`] until the design is kept).
+    seen: usize,
 }
 
-/// Cost to the cent, then room level, then the search order; designs
-/// without a cost rank after every design with one.
+const NOT_SEEN: usize = usize::MAX;
+
+/// Index of "the track's loads as given" among a design's excitations.
+const LOADS: u32 = u32::MAX;
+
+/// One receiver's verdict on a design: under its worst excitation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Seen {
+    level: f64,
+    /// limit − level of the nearest criterion, dB, before the safety margin.
+    margin: f64,
+    pass: bool,
+    /// Index of the governing excitation among the track's, or [`LOADS`].
+    excitation: u32,
+}
+
+/// The governing receiver of verdicts `seen` (the largest exceedance
+/// safety − margin, the first of equals), that exceedance, and whether all pass.
+fn govern(seen: &[Seen], safety: &[f64]) -> (usize, f64, bool) {
+    let mut g = 0;
+    let mut worst = f64::NEG_INFINITY;
+    let mut pass = true;
+    for (r, (x, m)) in seen.iter().zip(safety).enumerate() {
+        let e = m - x.margin;
+        if e > worst || (r == 0 && e.is_nan()) {
+            worst = e;
+            g = r;
+        }
+        pass &= x.pass;
+    }
+    (g, worst, pass)
+}
+
+/// Cost to the cent, then the governing exceedance (for one receiver: the
+/// room level), then the search order; designs without a cost rank after
+/// every design with one.
 fn rank(x: &Rec, y: &Rec) -> std::cmp::Ordering {
     let cost = |d: &Rec| d.cost.unwrap_or(f64::INFINITY);
-    crate::cost::cmp(cost(x), cost(y)).then(x.level.total_cmp(&y.level)).then(x.order.cmp(&y.order))
+    crate::cost::cmp(cost(x), cost(y)).then(x.exceed.total_cmp(&y.exceed)).then(x.order.cmp(&y.order))
 }
 
 /// What one part of a search keeps.
@@ -336,6 +510,10 @@ struct Sink {
     stride: u64,
     all: Option<Vec<Rec>>,
     levels: Vec<f64>,
+    /// The per-receiver verdicts of the kept designs (each `Rec::seen` on).
+    seen: Vec<Seen>,
+    /// The verdicts of the design being offered.
+    cur: Vec<Seen>,
 }
 
 impl Sink {
@@ -350,22 +528,35 @@ impl Sink {
             stride,
             all: keep.all.then(Vec::new),
             levels: vec![0.0; bands],
+            seen: Vec::new(),
+            cur: Vec::new(),
         }
     }
 
-    fn offer(&mut self, r: Rec) {
+    /// Keeps the verdicts in `cur` for `r` (once).
+    fn stash(&mut self, r: &mut Rec) {
+        if r.seen == NOT_SEEN {
+            r.seen = self.seen.len();
+            self.seen.extend_from_slice(&self.cur);
+        }
+    }
+
+    /// Offers design `r`, its per-receiver verdicts in `self.cur`.
+    fn offer(&mut self, mut r: Rec) {
         self.count += 1;
         if r.index.is_multiple_of(self.stride) {
             self.sample.push(r);
         }
-        if let Some(all) = &mut self.all {
-            all.push(r);
+        if self.all.is_some() {
+            self.stash(&mut r);
+            self.all.as_mut().expect("checked").push(r);
         }
         if r.pass && r.cost.is_some() {
             self.compliant += 1;
             if self.top > 0 {
                 let at = self.shortlist.partition_point(|x| rank(x, &r).is_lt());
                 if at < self.top {
+                    self.stash(&mut r);
                     self.shortlist.insert(at, r);
                     self.shortlist.truncate(self.top);
                 }
@@ -373,26 +564,36 @@ impl Sink {
         } else if r.pass {
             self.compliant += 1;
         }
-        // The front: along it the cost rises and the level falls strictly; a
-        // NaN level is beaten by nothing and beats nothing.
-        if r.cost.is_none() || r.level.is_nan() {
+        // The front: along it the cost rises and the exceedance falls
+        // strictly; a NaN is beaten by nothing and beats nothing.
+        if r.cost.is_none() || r.exceed.is_nan() {
             return;
         }
         let at = self.front.partition_point(|x| rank(x, &r).is_lt());
-        if at > 0 && self.front[at - 1].level <= r.level {
+        if at > 0 && self.front[at - 1].exceed <= r.exceed {
             return;
         }
-        let end = at + self.front[at..].iter().take_while(|x| x.level >= r.level).count();
+        self.stash(&mut r);
+        let end = at + self.front[at..].iter().take_while(|x| x.exceed >= r.exceed).count();
         self.front.splice(at..end, std::iter::once(r));
     }
 
     fn merge(mut self, other: Sink) -> Sink {
         let (count, compliant) = (self.count + other.count, self.compliant + other.compliant);
+        let base = self.seen.len();
+        self.seen.extend_from_slice(&other.seen);
+        let moved = |mut r: Rec| {
+            if r.seen != NOT_SEEN {
+                r.seen += base;
+            }
+            r
+        };
         for r in other.front {
             self.count = 0;
-            self.offer_front(r);
+            self.offer_front(moved(r));
         }
         for r in other.shortlist {
+            let r = moved(r);
             let at = self.shortlist.partition_point(|x| rank(x, &r).is_lt());
             if at < self.top {
                 self.shortlist.insert(at, r);
@@ -401,7 +602,7 @@ impl Sink {
         }
         self.sample.extend(other.sample);
         if let (Some(a), Some(b)) = (&mut self.all, other.all) {
-            a.extend(b);
+            a.extend(b.into_iter().map(moved));
         }
         self.count = count;
         self.compliant = compliant;
@@ -410,10 +611,10 @@ impl Sink {
 
     fn offer_front(&mut self, r: Rec) {
         let at = self.front.partition_point(|x| rank(x, &r).is_lt());
-        if at > 0 && self.front[at - 1].level <= r.level {
+        if at > 0 && self.front[at - 1].exceed <= r.exceed {
             return;
         }
-        let end = at + self.front[at..].iter().take_while(|x| x.level >= r.level).count();
+        let end = at + self.front[at..].iter().take_while(|x| x.exceed >= r.exceed).count();
         self.front.splice(at..end, std::iter::once(r));
     }
 }
@@ -429,6 +630,8 @@ struct Prepared {
     strides: Vec<u64>,
     designs: u64,
     mode: Mode,
+    /// The names of the track's excitations (empty: its loads as given).
+    excitations: Vec<String>,
 }
 
 enum Mode {
@@ -440,14 +643,42 @@ enum Mode {
 
 struct Shared {
     space: Space,
-    scorer: Scorer,
+    /// Per receiver, per excitation (or the one of the loads): its scorer,
+    /// at `r * excitations + e`.
+    scorers: Vec<Scorer>,
+    /// Per receiver: its limit over the scorers' bands.
+    criteria: Vec<Criterion>,
+    /// The excitation count the scorers are per (at least one).
+    excitations: usize,
+    /// Whether those are the track's excitations (else its loads as given).
+    excitations_named: bool,
     hz: Vec<f64>,
     /// Per slot, the choice positions (into `Prepared::choices`) it sets and,
     /// per alternative, their value indices, its cost and its search-order index part.
     slots: Vec<SlotInfo>,
     fixed_cost: f64,
     priced: bool,
-    limit: f64,
+}
+
+impl Shared {
+    /// Every receiver's verdict on the design of floor spectra `floor` into
+    /// `out` (one per receiver); `levels` is scratch of one per band.
+    fn judge(&self, floor: &[Floor], levels: &mut [f64], out: &mut [Seen]) {
+        let n = self.excitations;
+        for (r, (c, o)) in self.criteria.iter().zip(out.iter_mut()).enumerate() {
+            let mut pass = true;
+            let mut best: Option<Seen> = None;
+            for (e, scorer) in self.scorers[r * n..(r + 1) * n].iter().enumerate() {
+                let v = scorer.verdict(floor, c, levels);
+                pass &= v.pass;
+                if best.is_none_or(|b| v.margin_db < b.margin) {
+                    let excitation = if self.excitations_named { e as u32 } else { LOADS };
+                    best = Some(Seen { level: v.total_dba, margin: v.margin_db, pass: v.pass, excitation });
+                }
+            }
+            *o = Seen { pass, ..best.expect("at least one excitation") };
+        }
+    }
 }
 
 struct SlotInfo {
@@ -500,6 +731,7 @@ fn prepare(src: &Source, model: &Model, ti: usize) -> Result<Prepared, Failure> 
         strides[j] = strides[j + 1].saturating_mul(counts[j + 1] as u64);
     }
     let designs = counts.iter().fold(1u64, |a, &c| a.saturating_mul(c as u64));
+    let excitations: Vec<String> = model.excitations.iter().filter(|e| e.track == ti).map(|e| e.name.clone()).collect();
     let texts = |designs| Prepared {
         ti,
         choices: choices.clone(),
@@ -507,16 +739,38 @@ fn prepare(src: &Source, model: &Model, ti: usize) -> Result<Prepared, Failure> 
         strides: strides.clone(),
         designs,
         mode: Mode::Texts,
+        excitations: excitations.clone(),
     };
     let zeros = vec![0; choices.len()];
     let m0 = check_design(src, model, ti, &zeros)?;
-    let limit = model.limit.as_ref().expect("the model has a limit");
     let rough = m0.excitations.iter().any(|e| matches!(e.kind, ExcitationKind::Roughness { .. }));
     let t0 = &m0.tracks[0];
-    let scorer = match Scorer::new(t0, &m0.transfers[limit.transfer], m0.excitations.iter().find(|e| e.track == 0)) {
-        Ok(s) if !rough => s,
-        _ => return Ok(texts(designs)),
+    if rough || m0.limits.is_empty() {
+        return Ok(texts(designs));
+    }
+    // One scorer per receiver and excitation, from the same floor spectra.
+    let excited: Vec<Option<&tvl_parser::ir::Excitation>> = {
+        let e: Vec<_> = m0.excitations.iter().filter(|e| e.track == 0).map(Some).collect();
+        if e.is_empty() {
+            vec![None]
+        } else {
+            e
+        }
     };
+    let mut scorers = Vec::with_capacity(m0.limits.len() * excited.len());
+    let mut criteria = Vec::with_capacity(m0.limits.len());
+    for limit in &m0.limits {
+        for e in &excited {
+            match Scorer::new(t0, &m0.transfers[limit.transfer], *e) {
+                Ok(s) => scorers.push(s),
+                Err(_) => return Ok(texts(designs)),
+            }
+        }
+        match Criterion::new(limit, scorers[scorers.len() - 1].bands()) {
+            Some(c) => criteria.push(c),
+            None => return Ok(texts(designs)),
+        }
+    }
     // The choices of each component, chain order.
     let mut groups: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
     for (j, &ci) in choices.iter().enumerate() {
@@ -592,8 +846,18 @@ fn prepare(src: &Source, model: &Model, ti: usize) -> Result<Prepared, Failure> 
         Err(_) => return Ok(texts(designs)),
     };
     let hz: Vec<f64> = (0..t0.grid.len()).map(|i| t0.grid.frequency(i)).collect();
-    let shared = Shared { space, scorer, hz, slots: infos, fixed_cost, priced, limit: limit.level_dba };
-    Ok(Prepared { ti, choices, counts, strides, designs, mode: Mode::Shared(Box::new(shared)) })
+    let shared = Shared {
+        space,
+        scorers,
+        criteria,
+        excitations: excited.len(),
+        excitations_named: excited[0].is_some(),
+        hz,
+        slots: infos,
+        fixed_cost,
+        priced,
+    };
+    Ok(Prepared { ti, choices, counts, strides, designs, mode: Mode::Shared(Box::new(shared)), excitations })
 }
 
 /// The work of the shared search of track `ti` from the file as checked,
@@ -689,7 +953,7 @@ pub fn search_with(
     keep: Keep,
     progress: &(dyn Fn(u64, u64, &str) + Sync),
 ) -> Result<Outcome, Failure> {
-    let limit = model.limit.as_ref().map_or(f64::NAN, |l| l.level_dba);
+    let limit = model.limits.first().and_then(|l| l.level_dba).unwrap_or(f64::NAN);
     let threads = rayon::current_num_threads().max(1);
     let mut prepared = Vec::new();
     let (mut seconds, mut bytes, mut total) = (0.0, 0.0, 0u64);
@@ -729,7 +993,7 @@ pub fn search_with(
         sinks.push(sink);
     }
     let sink = sinks.into_iter().reduce(Sink::merge).unwrap_or_else(|| Sink::new(keep, stride, 0));
-    let design = |r: &Rec| to_design(model, &prepared, r, limit);
+    let design = |r: &Rec| to_design(model, &prepared, &sink.seen, r);
     let mut sample: Vec<Rec> = sink.sample.clone();
     sample.sort_by_key(|r| r.order);
     let all = sink.all.as_ref().map(|a| {
@@ -740,11 +1004,26 @@ pub fn search_with(
     let cheapest = sink.shortlist.first().map(design);
     let optimum = sink.shortlist.first().or(sink.front.last()).copied();
     let sensitivity = match optimum {
-        Some(r) => sensitivity(src, model, &prepared, &r, limit)?,
+        Some(r) => sensitivity(src, model, &prepared, &r)?,
         None => Vec::new(),
     };
+    let receivers = model
+        .limits
+        .iter()
+        .map(|l| ReceiverLimit {
+            receiver: l.name.clone(),
+            transfer: model.transfers[l.transfer].name.clone(),
+            transfer_method: model.transfers[l.transfer].method.as_str().to_string(),
+            limit_dba: l.level_dba,
+            band_limits: l.bands.iter().map(|&(n, v)| (tvl_parser::ir::Bands::nominal(n), v)).collect(),
+            safety_margin_db: l.margin_db,
+        })
+        .collect();
     Ok(Outcome {
         limit_dba: limit,
+        receivers,
+        several_excitations: (0..model.tracks.len())
+            .any(|ti| model.excitations.iter().filter(|e| e.track == ti).count() > 1),
         designs: sink.count,
         compliant: sink.compliant,
         cheapest,
@@ -752,6 +1031,7 @@ pub fn search_with(
         pareto: sink.front.iter().map(design).collect(),
         all,
         sample: sample.iter().filter_map(|r| Some((r.cost?, r.level))).collect(),
+        sample_exceedance: sample.iter().filter_map(|r| Some((r.cost?, r.exceed))).collect(),
         sensitivity,
     })
 }
@@ -801,8 +1081,28 @@ fn indices(p: &Prepared, index: u64) -> Vec<usize> {
     p.counts.iter().zip(&p.strides).map(|(&c, &s)| ((index / s) % c as u64) as usize).collect()
 }
 
-fn to_design(model: &Model, prepared: &[Prepared], r: &Rec, limit: f64) -> Design {
+/// The safety margins of the receivers, file order.
+fn safety(model: &Model) -> Vec<f64> {
+    model.limits.iter().map(|l| l.margin_db).collect()
+}
+
+fn to_design(model: &Model, prepared: &[Prepared], seen: &[Seen], r: &Rec) -> Design {
     let p = prepared.iter().find(|p| p.ti == r.track).expect("a prepared track");
+    let n = model.limits.len();
+    let seen: &[Seen] = if r.seen == NOT_SEEN { &[] } else { &seen[r.seen..r.seen + n] };
+    let (g, _, _) = govern(seen, &safety(model));
+    let name = |e: u32| (e != LOADS).then(|| p.excitations[e as usize].clone());
+    let receivers: Vec<DesignReceiver> = seen
+        .iter()
+        .zip(&model.limits)
+        .map(|(x, l)| DesignReceiver {
+            receiver: l.name.clone(),
+            excitation: name(x.excitation),
+            total_dba: x.level,
+            margin_db: x.margin,
+            pass: x.pass,
+        })
+        .collect();
     let idx = indices(p, r.index);
     let choices = p
         .choices
@@ -816,8 +1116,12 @@ fn to_design(model: &Model, prepared: &[Prepared], r: &Rec, limit: f64) -> Desig
         choices,
         cost_per_m: r.cost,
         total_dba: r.level,
-        margin_db: limit - r.level,
+        margin_db: seen.get(g).map_or(f64::NAN, |x| x.margin),
         pass: r.pass,
+        receiver: model.limits.get(g).map_or(String::new(), |l| l.name.clone()),
+        excitation: seen.get(g).and_then(|x| name(x.excitation)),
+        exceedance_db: r.exceed,
+        receivers,
     }
 }
 
@@ -846,6 +1150,8 @@ fn shared_search(
     order: u64,
     tick: &(dyn Fn(u64) + Sync),
 ) -> Result<Sink, Failure> {
+    let safety = safety(model);
+    let receivers = s.criteria.len();
     let sinks = search::search(
         &s.space,
         &s.hz,
@@ -858,15 +1164,22 @@ fn shared_search(
                 index += info.index[k];
             }
             let mut levels = std::mem::take(&mut sink.levels);
-            let level = s.scorer.levels(floor, &mut levels);
+            let mut cur = std::mem::take(&mut sink.cur);
+            cur.resize(receivers, Seen { level: f64::NAN, margin: f64::NAN, pass: false, excitation: LOADS });
+            s.judge(floor, &mut levels, &mut cur);
+            let (g, exceed, pass) = govern(&cur, &safety);
+            let level = cur[g].level;
             sink.levels = levels;
+            sink.cur = cur;
             sink.offer(Rec {
                 track: p.ti,
                 order: order + index,
                 index,
                 cost: s.priced.then_some(cost),
                 level,
-                pass: level <= s.limit,
+                pass,
+                exceed,
+                seen: NOT_SEEN,
             });
         },
         tick,
@@ -910,6 +1223,7 @@ fn text_search(
     tick: &(dyn Fn(u64) + Sync),
 ) -> Result<Sink, Failure> {
     let bands = model.tracks[p.ti].bands.numbers().count();
+    let safety = safety(model);
     let done = std::sync::atomic::AtomicU64::new(0);
     (0..p.designs)
         .into_par_iter()
@@ -917,9 +1231,12 @@ fn text_search(
             || Sink::new(keep, stride, bands),
             |mut sink, index| {
                 let idx = indices(p, index);
-                let (cost, level, pass) = evaluate(src, model, p.ti, &idx)
+                let (cost, seen) = evaluate(src, model, p.ti, &idx)
                     .map_err(|(text, diagnostics)| Failure::Design { text, diagnostics })?;
-                sink.offer(Rec { track: p.ti, order: order + index, index, cost, level, pass });
+                let (g, exceed, pass) = govern(&seen, &safety);
+                let level = seen.get(g).map_or(f64::NAN, |x| x.level);
+                sink.cur = seen;
+                sink.offer(Rec { track: p.ti, order: order + index, index, cost, level, pass, exceed, seen: NOT_SEEN });
                 let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 if n.is_multiple_of(64) {
                     tick(n);
@@ -931,14 +1248,9 @@ fn text_search(
 }
 
 /// For each choice of the optimum's track, every value with the others at the optimum.
-fn sensitivity(
-    src: &Source,
-    model: &Model,
-    prepared: &[Prepared],
-    r: &Rec,
-    limit: f64,
-) -> Result<Vec<Sensitivity>, Failure> {
+fn sensitivity(src: &Source, model: &Model, prepared: &[Prepared], r: &Rec) -> Result<Vec<Sensitivity>, Failure> {
     let p = prepared.iter().find(|p| p.ti == r.track).expect("a prepared track");
+    let safety = safety(model);
     let at = indices(p, r.index);
     let mut out = Vec::new();
     for (j, &ci) in p.choices.iter().enumerate() {
@@ -976,8 +1288,12 @@ fn sensitivity(
                     &s.hz,
                     Vec::new,
                     |out: &mut Vec<(usize, Option<f64>, f64, bool)>, picks, floor| {
-                        let mut levels = vec![0.0; s.scorer.bands().len()];
-                        let level = s.scorer.levels(floor, &mut levels);
+                        let mut levels = vec![0.0; floor.len().min(s.hz.len())];
+                        let none = Seen { level: f64::NAN, margin: f64::NAN, pass: false, excitation: LOADS };
+                        let mut seen = vec![none; s.criteria.len()];
+                        s.judge(floor, &mut levels, &mut seen);
+                        let (g, _, pass) = govern(&seen, &safety);
+                        let level = seen[g].level;
                         let cost = s.fixed_cost
                             + s.slots
                                 .iter()
@@ -985,7 +1301,7 @@ fn sensitivity(
                                 .enumerate()
                                 .map(|(k, (i, &pk))| i.cost[keep[k][pk]])
                                 .sum::<f64>();
-                        out.push((picks[slot], s.priced.then_some(cost), level, level <= s.limit));
+                        out.push((picks[slot], s.priced.then_some(cost), level, pass));
                     },
                     &|_| {},
                 )
@@ -1002,10 +1318,10 @@ fn sensitivity(
                 for v in 0..p.counts[j] {
                     let mut idx = at.clone();
                     idx[j] = v;
-                    results.push(
-                        evaluate(src, model, p.ti, &idx)
-                            .map_err(|(text, diagnostics)| Failure::Design { text, diagnostics })?,
-                    );
+                    let (cost, seen) = evaluate(src, model, p.ti, &idx)
+                        .map_err(|(text, diagnostics)| Failure::Design { text, diagnostics })?;
+                    let (g, _, pass) = govern(&seen, &safety);
+                    results.push((cost, seen.get(g).map_or(f64::NAN, |x| x.level), pass));
                 }
             }
         }
@@ -1033,7 +1349,6 @@ fn sensitivity(
             cost_range,
         });
     }
-    let _ = limit;
     Ok(out)
 }
 
@@ -1123,14 +1438,15 @@ fn variant_edits(src: &Source, model: &Model, ti: usize, idx: &[usize]) -> Vec<(
     edits
 }
 
-/// One design checked and solved as its own text: (cost, level, pass).
+/// One design checked and solved as its own text: its cost and every
+/// receiver's verdict (file order).
 #[allow(clippy::type_complexity)]
 fn evaluate(
     src: &Source,
     model: &Model,
     ti: usize,
     idx: &[usize],
-) -> Result<(Option<f64>, f64, bool), (String, Vec<Diagnostic>)> {
+) -> Result<(Option<f64>, Vec<Seen>), (String, Vec<Diagnostic>)> {
     let text = design_text(src, model, ti, idx);
     // The registry already holds the kinds of the file's plugins.
     let checked = tvl_parser::check_with(
@@ -1157,7 +1473,15 @@ fn evaluate(
         // The one mapping of solve errors to diagnostics that `tvl solve` uses.
         Err(e) => return Err((text, vec![solve_error::diagnostic(&checked, &e)])),
     };
-    let report = tvl_solver::levels::assess_model(&one, &sol).expect("the model has a limit");
-    let a = &report.tracks[0];
-    Ok((one.track_cost(0), a.levels.total_dba, a.pass))
+    let names: Vec<&str> = one.excitations.iter().filter(|e| e.track == 0).map(|e| e.name.as_str()).collect();
+    let seen = tvl_solver::levels::assess_model(&one, &sol)
+        .iter()
+        .map(|report| {
+            let a = &report.tracks[0];
+            let excitation =
+                a.excitation.as_deref().and_then(|n| names.iter().position(|x| *x == n)).map_or(LOADS, |i| i as u32);
+            Seen { level: a.levels.total_dba, margin: a.margin_db, pass: a.pass, excitation }
+        })
+        .collect();
+    Ok((one.track_cost(0), seen))
 }

@@ -161,7 +161,7 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
         tvl_solver::solve_model(model)
     };
     let solved = solved.and_then(|s| Ok((s, sweeps::solve_all(model)?)));
-    if args.require_limit && model.limit.is_none() {
+    if args.require_limit && model.limits.is_empty() {
         eprintln!("tvl: --require-limit: {} has no `limit` statement (e.g. `limit 32dBA transfer=NAME`)", src.name);
         return 2;
     }
@@ -176,7 +176,7 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
         eprintln!("{}: warnings and --deny-warnings: nothing written", src.name);
         return 1;
     }
-    let limit = tvl_solver::levels::assess_model(model, &solution);
+    let limits = tvl_solver::levels::assess_model(model, &solution);
     let excited = tvl_solver::levels::excited_model(model, &solution);
     let solved = Solved {
         name: &src.name,
@@ -184,7 +184,7 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
         tree: &src.checked.tree,
         solution: &solution,
         sweeps: &sweeps,
-        limit: limit.as_ref(),
+        limits: &limits,
         excited: &excited,
     };
     let what = report::rows::SolveRows { quantity: args.quantity, bands_only: args.bands };
@@ -202,17 +202,31 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
         }),
     };
     match result {
-        Ok(()) if args.require_limit && limit.as_ref().is_some_and(|l| !l.all_pass()) => {
-            let l = limit.as_ref().expect("checked above");
-            let failed: Vec<&str> =
-                l.tracks.iter().filter(|a| !a.pass).map(|a| solution.tracks[a.track].name.as_str()).collect();
-            eprintln!(
-                "tvl: --require-limit: over the limit of {} dB(A): {} ({} of {} tracks)",
-                number::level(l.limit_dba),
-                failed.join(", "),
-                failed.len(),
-                l.tracks.len()
-            );
+        Ok(()) if args.require_limit && limits.iter().any(|l| !l.all_pass()) => {
+            for l in limits.iter().filter(|l| !l.all_pass()) {
+                let failed: Vec<&str> =
+                    l.tracks.iter().filter(|a| !a.pass).map(|a| solution.tracks[a.track].name.as_str()).collect();
+                let what = match l.limit_dba {
+                    Some(x) => format!("the limit of {} dB(A)", number::level(x)),
+                    None => "the per-band limit".to_string(),
+                };
+                let whom = if limits.len() > 1 || l.receiver != l.transfer {
+                    format!(" at receiver {}", l.receiver)
+                } else {
+                    String::new()
+                };
+                let margin = if l.safety_margin_db != 0.0 {
+                    format!(" with a margin of {} dB", number::level(l.safety_margin_db))
+                } else {
+                    String::new()
+                };
+                eprintln!(
+                    "tvl: --require-limit: over {what}{whom}{margin}: {} ({} of {} tracks)",
+                    failed.join(", "),
+                    failed.len(),
+                    l.tracks.len()
+                );
+            }
             1
         }
         Ok(()) => 0,
@@ -269,12 +283,12 @@ pub fn json(
     solution: &tvl_solver::ModelSolution,
     sweeps: &[tvl_solver::SweepSolution],
 ) -> String {
-    let limit = tvl_solver::levels::assess_model(model, solution);
+    let limits = tvl_solver::levels::assess_model(model, solution);
     let excited = tvl_solver::levels::excited_model(model, solution);
     // The JSON does not read the syntax tree (only the table and CSV name a
     // sweep's units as written).
     let tree = tvl_parser::syntax::SyntaxTree::default();
-    let solved = Solved { name: "", model, tree: &tree, solution, sweeps, limit: limit.as_ref(), excited: &excited };
+    let solved = Solved { name: "", model, tree: &tree, solution, sweeps, limits: &limits, excited: &excited };
     let mut out = Vec::new();
     report::json::solve(&mut out, &solved).expect("writing to memory does not fail");
     String::from_utf8(out).expect("serde_json writes UTF-8")

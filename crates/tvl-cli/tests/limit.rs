@@ -107,9 +107,9 @@ fn band_csv_has_the_assessment() {
         let start = format!("limit,{track},,,written,building,empirical,,,,,pass,");
         csv.lines().find_map(|l| l.strip_prefix(start.as_str())).map(str::to_string)
     };
-    assert_eq!(pass("no_mat").as_deref(), Some("0,,"), "{csv}");
-    assert_eq!(pass("with_mat").as_deref(), Some("1,,"), "{csv}");
-    assert!(csv.contains("\nlimit,,,,,building,empirical,,,,,limit_dba,32,,dB(A)\n"), "{csv}");
+    assert_eq!(pass("no_mat").as_deref(), Some("0,,,building"), "{csv}");
+    assert_eq!(pass("with_mat").as_deref(), Some("1,,,building"), "{csv}");
+    assert!(csv.contains("\nlimit,,,,,building,empirical,,,,,limit_dba,32,,dB(A),building\n"), "{csv}");
     for q in ["floor_velocity_db", "transfer_db", "room_db", "a_weighting_db", "room_dba"] {
         assert!(csv.contains(&format!(",{q},")), "{q}");
     }

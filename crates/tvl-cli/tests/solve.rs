@@ -132,10 +132,10 @@ fn csv_has_one_row_per_value_and_the_documented_columns() {
         assert_eq!(
             lines.next().unwrap(),
             "table,track,reference,node,load,transfer,transfer_method,frequency_hz,band_hz,sweep_point,design,\
-             quantity,value,value_im,unit"
+             quantity,value,value_im,unit,receiver"
         );
         let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
-        assert!(rows.iter().all(|r| r.len() == 15), "a row of another length");
+        assert!(rows.iter().all(|r| r.len() == 16), "a row of another length");
         // 491 frequencies × the 2 + 3 nodes of the two tracks, and each
         // track's floor force, velocity and acceleration.
         let count = |table: &str, q: &str| rows.iter().filter(|r| r[0] == table && r[11] == q).count();

@@ -21,8 +21,9 @@ pub struct Model {
     pub sweeps: Vec<Sweep>,
     /// The `transfer` statements: floor velocity level → room sound level.
     pub transfers: Vec<Transfer>,
-    /// The `limit` statement, if any: every track is assessed against it.
-    pub limit: Option<Limit>,
+    /// The `limit` statements, one per receiver, in file order: every track
+    /// is assessed against each, and must meet all of them.
+    pub limits: Vec<Limit>,
     /// The `spectrum` and `roughness` statements, at most one per track.
     pub excitations: Vec<Excitation>,
     /// The `cost` statements of every track.
@@ -117,6 +118,9 @@ impl Model {
 pub struct Excitation {
     /// Index of the track in [`Model::tracks`].
     pub track: usize,
+    /// `name=…` (a train type or speed), else the keyword (`spectrum` or
+    /// `roughness`); unique within the track.
+    pub name: String,
     /// Index of the track's one load, at the node the excitation acts on.
     pub load: usize,
     pub kind: ExcitationKind,
@@ -190,15 +194,34 @@ impl Transfer {
     }
 }
 
-/// `limit LEVEL transfer=NAME`: the A-weighted room level every track must not
-/// exceed.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// `limit [RECEIVER] [LEVEL] [BAND=LEVEL …] transfer=NAME [margin=…]`: what
+/// the room of one receiver may hear. A track complies when, under each of its
+/// excitations, the A-weighted total is at most `level_dba − margin_db` and
+/// the room level of every band is at most its `bands` value − `margin_db`
+/// (docs/model.md, "Receivers, limits and the safety margin").
+#[derive(Debug, Clone, PartialEq)]
 pub struct Limit {
-    /// The limit, dB(A) re 20 µPa.
-    pub level_dba: f64,
+    /// The receiver's name: the statement's name, else its transfer's.
+    pub name: String,
+    /// The limit on the A-weighted total, dB(A) re 20 µPa, if given.
+    pub level_dba: Option<f64>,
+    /// Per third-octave band, the limit on the unweighted room sound pressure
+    /// level L_p, dB re 20 µPa: (band number, level), ascending; empty when
+    /// the limit has none. A checked model has a value for every band of
+    /// every track.
+    pub bands: Vec<(i32, f64)>,
+    /// The safety margin, dB (≥ 0): subtracted from every limit for pass/fail.
+    pub margin_db: f64,
     /// Index in [`Model::transfers`].
     pub transfer: usize,
     pub source: SourceId,
+}
+
+impl Limit {
+    /// The per-band limit in band `n`, dB, if the limit has one there.
+    pub fn band(&self, n: i32) -> Option<f64> {
+        self.bands.iter().find(|(b, _)| *b == n).map(|(_, v)| *v)
+    }
 }
 
 /// The `sweep COMPONENT.PARAM FROM..TO steps=N [log]` statements of one track,

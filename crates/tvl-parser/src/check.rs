@@ -360,12 +360,12 @@ fn lower(tree: &SyntaxTree, registry: &Registry, cx: &mut Cx) -> Option<ir::Mode
 
     let comparisons = lower_comparisons(&compares, &names, &tracks, ok, cx);
     ok = ok && compared_sweeps_fit(&sweeps, &comparisons, &tracks, cx);
-    let (transfers, limit) =
+    let (transfers, limits) =
         excitations::lower_levels(&level_stmts, &tree.broken_transfers, ok.then_some(&tracks[..]), cx);
     let excitations = excitations::lower_excitations(&track_blocks, registry, ok.then_some(&tracks[..]), cx);
     let costs = choices::lower_costs(&track_blocks, ok.then_some(&tracks[..]), cx);
     let choices = choices::lower_choices(&track_blocks, registry, ok.then_some(&tracks[..]), cx);
-    ok.then_some(ir::Model { tracks, comparisons, sweeps, transfers, limit, excitations, costs, choices })
+    ok.then_some(ir::Model { tracks, comparisons, sweeps, transfers, limits, excitations, costs, choices })
 }
 
 /// The `compare T… against R` statements: each names defined tracks, not

@@ -439,9 +439,12 @@ impl<'s> Formatter<'s> {
                 v.extend(ordered(options, Some(&crate::registry::cost_schema())));
                 v
             }
-            StmtKind::Limit { level, options } => {
-                let mut v = vec![kw.clone(), quantity_text(level)];
+            StmtKind::Limit { name, level, values, options } => {
+                let mut v = vec![kw.clone()];
+                v.extend(name.iter().map(|n| n.text.clone()));
+                v.extend(level.iter().map(quantity_text));
                 v.extend(ordered(options, None));
+                v.extend(values.iter().map(|b| format!("{}={}", quantity_text(&b.band), quantity_text(&b.value))));
                 v
             }
         }

@@ -354,7 +354,7 @@ impl Checked {
     /// Whether the file has a `limit` statement.
     #[getter]
     fn has_limit(&self) -> bool {
-        self.inner.model().is_some_and(|m| m.limit.is_some())
+        self.inner.model().is_some_and(|m| !m.limits.is_empty())
     }
     /// A new checked model with new values (`[(key, number or str)]`): the
     /// file's text with them written in, checked like a written file (a
@@ -473,7 +473,7 @@ impl Checked {
         let Some(model) = loaded.src().checked.model.as_ref() else {
             return Err(PyValueError::new_err("the file has errors: nothing to optimize"));
         };
-        if model.limit.is_none() {
+        if model.limits.is_empty() {
             return Err(PyValueError::new_err(format!(
                 "{}: optimize needs a `limit` statement (e.g. `limit 32dBA transfer=NAME`)",
                 loaded.name()

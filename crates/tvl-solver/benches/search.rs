@@ -60,7 +60,7 @@ fn problem() -> (Space, Scorer, Vec<f64>) {
             .collect();
         slots.push(Slot { component: ci, alternatives });
     }
-    let limit = base.limit.as_ref().expect("a limit");
+    let limit = base.limits.first().expect("a limit");
     let scorer = Scorer::new(&track, &base.transfers[limit.transfer], base.excitations.first()).expect("scorable");
     let hz: Vec<f64> = (0..track.grid.len()).map(|i| track.grid.frequency(i)).collect();
     (Space::new(track, slots).expect("a valid space"), scorer, hz)

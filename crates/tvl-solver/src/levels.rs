@@ -1,7 +1,8 @@
 //! Room noise levels from floor vibration (docs/model.md, "Noise levels"):
 //! band velocity levels re 1e-9 m/s and re 5e-8 m/s, the file's per-band
 //! transfer to room sound pressure level, A-weighting (IEC 61672-1) and the
-//! energy sum in dB(A), assessed against the file's `limit`.
+//! energy sum in dB(A), assessed against each receiver's `limit` under each
+//! of a track's excitations (the worst governs).
 
 use num_complex::Complex64;
 use tvl_ir::{Bands, Excitation, ExcitationKind, Limit, Model, Transfer, TransferMethod};
@@ -100,22 +101,59 @@ pub fn room_levels_of(
     })
 }
 
-/// One track against the limit.
+/// One track under one excitation against one receiver's limit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Judged {
+    /// The excitation's name; `None`: the track's loads as given.
+    pub excitation: Option<String>,
+    pub levels: RoomLevels,
+    /// The dB(A) limit − the total, dB, if the limit has a dB(A) level.
+    pub dba_margin_db: Option<f64>,
+    /// Per band of `levels`, the band's limit − its room level L_p, dB
+    /// (empty when the limit has no per-band levels).
+    pub band_margin_db: Vec<f64>,
+    /// The smallest of `dba_margin_db` and `band_margin_db`: the margin of
+    /// the criterion nearest to failing, dB (positive: to spare).
+    pub margin_db: f64,
+    /// Every criterion holds with the safety margin: L ≤ limit − margin.
+    pub pass: bool,
+}
+
+/// One track against one receiver's limit: assessed under each of its
+/// excitations, the worst (the smallest margin; the first of equals) governs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Assessment {
     /// Index of the track in the model.
     pub track: usize,
+    /// The governing excitation's name; `None`: the track's loads as given.
+    pub excitation: Option<String>,
+    /// The room levels under the governing excitation.
     pub levels: RoomLevels,
-    /// limit − total, dB: positive passes with that much to spare.
+    /// limit − level of the criterion nearest to failing (the dB(A) total or
+    /// a band) under the governing excitation, dB: positive passes with that
+    /// much to spare before the safety margin.
     pub margin_db: f64,
-    /// total ≤ limit.
+    /// The governing excitation's dB(A) limit − total, if the limit has a level.
+    pub dba_margin_db: Option<f64>,
+    /// The governing excitation's per-band limit − L_p (empty without per-band limits).
+    pub band_margin_db: Vec<f64>,
+    /// Every criterion holds under every excitation with the safety margin.
     pub pass: bool,
+    /// Each excitation's result, in file order (one, `None`-named, without).
+    pub under: Vec<Judged>,
 }
 
-/// The file's limit, its transfer, and every track's assessment.
+/// One receiver's limit, its transfer, and every track's assessment.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LimitReport {
-    pub limit_dba: f64,
+    /// The receiver's name.
+    pub receiver: String,
+    /// The dB(A) limit, if given.
+    pub limit_dba: Option<f64>,
+    /// Per band (number, limit on the unweighted L_p in dB), if given.
+    pub band_limits: Vec<(i32, f64)>,
+    /// The safety margin, dB.
+    pub safety_margin_db: f64,
     pub transfer: String,
     pub method: TransferMethod,
     pub tracks: Vec<Assessment>,
@@ -127,38 +165,93 @@ impl LimitReport {
     }
 }
 
-/// Assess one track's bands against a limit.
+/// Judge room levels of bands `numbers` against `limit`: `None` if the limit
+/// lacks a band (a checked model never does).
+pub fn judge(excitation: Option<String>, levels: RoomLevels, numbers: &[i32], limit: &Limit) -> Option<Judged> {
+    let m = limit.margin_db;
+    let dba_margin_db = limit.level_dba.map(|l| l - levels.total_dba);
+    let mut pass = limit.level_dba.is_none_or(|l| levels.total_dba <= l - m);
+    let mut margin_db = dba_margin_db.unwrap_or(f64::INFINITY);
+    let mut band_margin_db = Vec::new();
+    if !limit.bands.is_empty() {
+        for (&n, &lp) in numbers.iter().zip(&levels.room_db) {
+            let b = limit.band(n)?;
+            pass &= lp <= b - m;
+            margin_db = margin_db.min(b - lp);
+            band_margin_db.push(b - lp);
+        }
+    }
+    Some(Judged { excitation, levels, dba_margin_db, band_margin_db, margin_db, pass })
+}
+
+/// The assessment of judged excitations (at least one): the one with the
+/// smallest margin governs (the first of equals); it passes if all do.
+pub fn worst(track: usize, under: Vec<Judged>) -> Option<Assessment> {
+    let mut g = 0;
+    for (i, j) in under.iter().enumerate() {
+        if j.margin_db < under[g].margin_db {
+            g = i;
+        }
+    }
+    let w = under.get(g)?.clone();
+    Some(Assessment {
+        track,
+        excitation: w.excitation,
+        levels: w.levels,
+        margin_db: w.margin_db,
+        dba_margin_db: w.dba_margin_db,
+        band_margin_db: w.band_margin_db,
+        pass: under.iter().all(|j| j.pass),
+        under,
+    })
+}
+
+/// Assess one track's bands (its loads as given) against a limit.
 pub fn assess(track: usize, bands: &TrackBands, transfer: &Transfer, limit: &Limit) -> Option<Assessment> {
     let levels = room_levels(bands, transfer)?;
-    Some(judge(track, levels, limit))
+    worst(track, vec![judge(None, levels, &bands.layout.number, limit)?])
 }
 
-fn judge(track: usize, levels: RoomLevels, limit: &Limit) -> Assessment {
-    let margin_db = limit.level_dba - levels.total_dba;
-    Assessment { track, pass: levels.total_dba <= limit.level_dba, margin_db, levels }
+/// Every track of a solved model against each receiver's `limit`, in file
+/// order. A track with `spectrum` or `roughness` statements is assessed under
+/// each (a roughness needs the full spectra: [`crate::solve_model`]) and the
+/// worst governs; one without, under its loads as given.
+pub fn assess_model(model: &Model, solution: &ModelSolution) -> Vec<LimitReport> {
+    model.limits.iter().map(|limit| assess_limit(model, solution, limit)).collect()
 }
 
-/// Every track of a solved model against the model's `limit`, if it has one. A
-/// track with a `spectrum` or `roughness` is assessed under that excitation
-/// (a roughness needs the full spectra: [`crate::solve_model`]).
-pub fn assess_model(model: &Model, solution: &ModelSolution) -> Option<LimitReport> {
-    let limit = model.limit.as_ref()?;
+/// Every track of a solved model against one receiver's limit.
+pub fn assess_limit(model: &Model, solution: &ModelSolution, limit: &Limit) -> LimitReport {
     let transfer = &model.transfers[limit.transfer];
     let tracks = solution
         .tracks
         .iter()
         .enumerate()
-        .filter_map(|(i, t)| match model.excitations.iter().find(|e| e.track == i) {
-            Some(e) => {
-                let x = excited(model, e, t)?;
-                let layout = &t.bands.layout;
+        .filter_map(|(i, t)| {
+            let layout = &t.bands.layout;
+            let mut under = Vec::new();
+            let mut any = false;
+            for e in model.excitations.iter().filter(|e| e.track == i) {
+                any = true;
+                let Some(x) = excited(model, e, t) else { continue };
                 let levels = room_levels_of(&layout.number, &layout.nominal_hz, &x.velocity_rms, transfer)?;
-                Some(judge(i, levels, limit))
+                under.push(judge(Some(e.name.clone()), levels, &layout.number, limit)?);
             }
-            None => assess(i, &t.bands, transfer, limit),
+            if !any {
+                return assess(i, &t.bands, transfer, limit);
+            }
+            worst(i, under)
         })
         .collect();
-    Some(LimitReport { limit_dba: limit.level_dba, transfer: transfer.name.clone(), method: transfer.method, tracks })
+    LimitReport {
+        receiver: limit.name.clone(),
+        limit_dba: limit.level_dba,
+        band_limits: limit.bands.clone(),
+        safety_margin_db: limit.margin_db,
+        transfer: transfer.name.clone(),
+        method: transfer.method,
+        tracks,
+    }
 }
 
 /// A track's band values under its excitation.
@@ -168,6 +261,8 @@ pub struct Excited {
     pub track: usize,
     /// `spectrum` or `roughness`.
     pub kind: &'static str,
+    /// The excitation's name (`name=…`, else the keyword).
+    pub name: String,
     /// Name of the component the excitation acts on.
     pub component: String,
     /// Band RMS of the force at the loaded node, N.
@@ -246,6 +341,7 @@ pub fn excited(model: &Model, e: &Excitation, sol: &TrackSolution) -> Option<Exc
     Some(Excited {
         track: e.track,
         kind,
+        name: e.name.clone(),
         component: track.components[load.component].name.clone(),
         force_rms,
         velocity_rms,

@@ -39,7 +39,7 @@ fn fig6_nearly_massless_ballast_matches_wettschureck() {
             comparisons: vec![Comparison { track: 1, reference: 0, source: SourceId(99) }],
             sweeps: Vec::new(),
             transfers: Vec::new(),
-            limit: None,
+            limits: Vec::new(),
             excitations: Vec::new(),
             costs: Vec::new(),
             choices: Vec::new(),

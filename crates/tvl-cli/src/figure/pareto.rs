@@ -21,8 +21,14 @@ pub struct Pareto<'a> {
     pub designs: &'a [(f64, f64)],
     /// The Pareto front, cheapest first.
     pub front: &'a [(f64, f64)],
-    /// The limit, dB(A) (NaN: none).
+    /// The limit, in the y axis's unit (NaN: none).
     pub limit: f64,
+    /// The y axis's title.
+    pub y_title: &'a str,
+    /// The y values' unit, as the labels write it (`dB(A)`).
+    pub unit: &'a str,
+    /// The limit line's label.
+    pub limit_label: String,
     /// The cheapest design that meets the limit and its label (its choices).
     pub cheapest: Option<((f64, f64), String)>,
     /// The figure's size, px.
@@ -32,8 +38,24 @@ pub struct Pareto<'a> {
 /// The figure as SVG of the default size: `designs` and `front` as in [`Pareto`].
 #[cfg(test)]
 pub fn render(title: &str, designs: &[(f64, f64)], front: &[(f64, f64)], limit: f64) -> Result<String, String> {
-    draw(&Pareto { title, designs, front, limit, cheapest: None, size: (style::WIDTH, style::HEIGHT) })
+    draw(&Pareto {
+        title,
+        designs,
+        front,
+        limit,
+        y_title: ROOM_LEVEL,
+        unit: "dB(A)",
+        limit_label: format!("limit {} dB(A)", number::level(limit)),
+        cheapest: None,
+        size: (style::WIDTH, style::HEIGHT),
+    })
 }
+
+/// The y axis title of a figure of room levels.
+pub const ROOM_LEVEL: &str = "Room level L_pA (dB(A))";
+
+/// The y axis title of a figure of exceedances (several receivers or per-band limits).
+pub const EXCEEDANCE: &str = "Governing exceedance L − (limit − margin) (dB)";
 
 /// The range of `values` (and `also`, if finite), or 0 … 1 when none is finite.
 fn range(values: impl Iterator<Item = f64>, also: f64) -> (f64, f64) {
@@ -83,13 +105,7 @@ fn draw_into(fig: &Pareto, svg: &mut String) -> Result<Overlay, Box<dyn std::err
     let mut chart =
         style::chart(&body, style::MARGIN_RIGHT, style::Y_LABEL_AREA).build_cartesian_2d(x.clone(), y.clone())?;
     let tick = |v: &f64| number::tick_linear(*v);
-    style::mesh(
-        &mut chart,
-        "Cost per metre of track (the file's currency per m)",
-        "Room level L_pA (dB(A))",
-        &tick,
-        &tick,
-    )?;
+    style::mesh(&mut chart, "Cost per metre of track (the file's currency per m)", fig.y_title, &tick, &tick)?;
     let frame = Frame::through(x.range, y.range, |p| chart.backend_coord(&p));
     let mut overlay = Overlay::default();
     // Page positions of every design and of points along the front's steps
@@ -133,7 +149,7 @@ fn draw_into(fig: &Pareto, svg: &mut String) -> Result<Overlay, Box<dyn std::err
         overlay.line(&[a, b], limit_colour, THIN + 1, Some((on, off)));
         // The label: above the line at the right, else below, else at the
         // left, wherever it covers no design.
-        let label = format!("limit {} dB(A)", number::level(fig.limit));
+        let label = fig.limit_label.clone();
         let (w, h) = (style::text_width(&label, style::TICK_PX) as f64, style::TICK_PX as f64 + 2.0);
         let mut spots = vec![];
         // Along the line from the right, above then below, in steps of a label.
@@ -162,7 +178,12 @@ fn draw_into(fig: &Pareto, svg: &mut String) -> Result<Overlay, Box<dyn std::err
             let at = frame.map(*p);
             overlay.ring(at, style::DOT as f64 + 6.0, best_colour, LINE);
             let lines = [
-                format!("cheapest that meets the limit: {} per m, {} dB(A)", number::money(p.0), number::level(p.1)),
+                format!(
+                    "cheapest that meets the limit: {} per m, {} {}",
+                    number::money(p.0),
+                    number::level(p.1),
+                    fig.unit
+                ),
                 label.clone(),
             ];
             let w = lines.iter().map(|l| style::text_width(l, style::TICK_PX)).max().unwrap_or(0) as f64;

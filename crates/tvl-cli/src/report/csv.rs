@@ -32,8 +32,8 @@ pub fn solve(w: &mut dyn Write, s: &Solved, what: rows::SolveRows) -> io::Result
 }
 
 /// `tvl optimize --format csv`.
-pub fn optimize(w: &mut dyn Write, limit: (f64, &str, &str), outcome: &Outcome) -> io::Result<()> {
-    write(w, |sink| rows::optimize(limit, outcome, sink))
+pub fn optimize(w: &mut dyn Write, outcome: &Outcome) -> io::Result<()> {
+    write(w, |sink| rows::optimize(outcome, sink))
 }
 
 /// The header and every row that `each` visits (it is run twice: once for
@@ -79,6 +79,7 @@ fn format_row(out: &mut String, r: &Row, params: &[String]) {
         value,
         im,
         field(r.unit),
+        field(r.receiver),
     ];
     debug_assert_eq!(cells.len(), COLUMNS.len());
     out.push_str(&cells.join(","));

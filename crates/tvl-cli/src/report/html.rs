@@ -170,7 +170,7 @@ fn page(h: &mut String, p: &Page) -> std::fmt::Result {
     if !s.excited.is_empty() {
         toc.push(("excitations", "Levels under the excitations"));
     }
-    if s.limit.is_some() {
+    if !s.limits.is_empty() {
         toc.push(("room", "Room levels and the limit"));
     }
     if !s.sweeps.is_empty() {
@@ -520,56 +520,105 @@ fn excitations(h: &mut String, p: &Page) -> std::fmt::Result {
 
 fn room(h: &mut String, p: &Page) -> std::fmt::Result {
     let s = p.solved;
-    let Some(l) = s.limit else { return Ok(()) };
+    if s.limits.is_empty() {
+        return Ok(());
+    }
     writeln!(h, "<section id=\"room\">\n<h2>Room levels and the limit</h2>")?;
-    writeln!(
-        h,
-        "<p>Limit <strong id=\"limit\">{} dB(A)</strong> in the room, transfer <code>{}</code> ({} method): \
-         L_p = L_v (re 1e-9 m/s) + transfer, A-weighted and summed over the bands.</p>",
-        number::level(l.limit_dba),
-        escape(&l.transfer),
-        escape(l.method.as_str())
-    )?;
-    writeln!(
-        h,
-        "<table class=\"verdicts\" id=\"room-totals\">\n<thead><tr><th>track</th><th class=\"num\">L_pA (dB(A))</th>\
-         <th class=\"num\">margin (dB)</th><th>verdict</th><th class=\"num\">cost per m</th></tr></thead>\n<tbody>"
-    )?;
-    for a in &l.tracks {
-        let cost = s.model.track_cost(a.track).map(number::money).unwrap_or_default();
+    for (k, l) in s.limits.iter().enumerate() {
+        // The first receiver keeps the ids of a file with one limit.
+        let suffix = if k == 0 { String::new() } else { format!("-{}", slug(&l.receiver)) };
+        if s.limits.len() > 1 {
+            writeln!(h, "<h3 id=\"receiver{suffix}\">Receiver <code>{}</code></h3>", escape(&l.receiver))?;
+        }
+        let what = match l.limit_dba {
+            Some(x) => format!("Limit <strong id=\"limit{suffix}\">{} dB(A)</strong>", number::level(x)),
+            None => format!("<strong id=\"limit{suffix}\">Per-band limit</strong>"),
+        };
+        let bands = if l.band_limits.is_empty() {
+            String::new()
+        } else {
+            " Per band, the unweighted L_p must not exceed the band's limit.".to_string()
+        };
+        let margin = if l.safety_margin_db == 0.0 {
+            String::new()
+        } else {
+            format!(
+                " Safety margin {} dB: a track passes when every level is at most its limit − {} dB; the margins \
+                 shown are limit − level.",
+                number::level(l.safety_margin_db),
+                number::level(l.safety_margin_db)
+            )
+        };
         writeln!(
             h,
-            "<tr class=\"{}\" data-track=\"{}\"><td><code>{}</code></td><td class=\"num\">{}</td><td class=\"num\">{}</td>\
-             <td class=\"verdict\">{}</td><td class=\"num\">{}</td></tr>",
-            if a.pass { "pass" } else { "fail" },
-            escape(s.track(a.track)),
-            escape(s.track(a.track)),
-            number::level(a.levels.total_dba),
-            number::signed(a.margin_db),
-            if a.pass { "meets the limit" } else { "over the limit" },
-            cost
+            "<p>{what} in the room, transfer <code>{}</code> ({} method): \
+             L_p = L_v (re 1e-9 m/s) + transfer, A-weighted and summed over the bands.{bands}{margin}</p>",
+            escape(&l.transfer),
+            escape(l.method.as_str())
         )?;
-    }
-    writeln!(h, "</tbody>\n</table>")?;
-    if let Some((a, c)) = super::cheapest_passing(s.model, l) {
         writeln!(
             h,
-            "<p>Cheapest track that meets the limit: <code>{}</code> (cost {} per m, {} dB(A)).</p>",
-            escape(s.track(a.track)),
-            number::money(c),
-            number::level(a.levels.total_dba)
+            "<table class=\"verdicts\" id=\"room-totals{suffix}\">\n<thead><tr><th>track</th>\
+             <th class=\"num\">L_pA (dB(A))</th><th class=\"num\">margin (dB)</th><th>verdict</th>\
+             <th class=\"num\">cost per m</th><th>governing excitation</th></tr></thead>\n<tbody>"
         )?;
-    }
-    for a in &l.tracks {
-        let r = &a.levels;
-        writeln!(h, "<h3>Track <code>{}</code> per band</h3>", escape(s.track(a.track)))?;
-        band_table(
-            h,
-            &format!("room-{}", slug(s.track(a.track))),
-            &["L_v (dB)", "transfer (dB)", "L_p (dB)", "A (dB)", "L_pA (dB(A))"],
-            &r.nominal_hz,
-            &[&r.velocity_db, &r.transfer_db, &r.room_db, &r.a_weighting_db, &r.room_dba],
-        )?;
+        for a in &l.tracks {
+            let cost = s.model.track_cost(a.track).map(number::money).unwrap_or_default();
+            writeln!(
+                h,
+                "<tr class=\"{}\" data-track=\"{}\"><td><code>{}</code></td><td class=\"num\">{}</td>\
+                 <td class=\"num\">{}</td><td class=\"verdict\">{}</td><td class=\"num\">{}</td><td>{}</td></tr>",
+                if a.pass { "pass" } else { "fail" },
+                escape(s.track(a.track)),
+                escape(s.track(a.track)),
+                number::level(a.levels.total_dba),
+                number::signed(a.margin_db),
+                if a.pass { "meets the limit" } else { "over the limit" },
+                cost,
+                escape(a.excitation.as_deref().unwrap_or("its loads"))
+            )?;
+        }
+        writeln!(h, "</tbody>\n</table>")?;
+        if let Some((a, c)) = super::cheapest_passing(s.model, l) {
+            writeln!(
+                h,
+                "<p>Cheapest track that meets the limit: <code>{}</code> (cost {} per m, {} dB(A)).</p>",
+                escape(s.track(a.track)),
+                number::money(c),
+                number::level(a.levels.total_dba)
+            )?;
+        }
+        for a in &l.tracks {
+            let r = &a.levels;
+            writeln!(h, "<h3>Track <code>{}</code> per band</h3>", escape(s.track(a.track)))?;
+            let id = format!("room-{}{suffix}", slug(s.track(a.track)));
+            if a.band_margin_db.is_empty() {
+                band_table(
+                    h,
+                    &id,
+                    &["L_v (dB)", "transfer (dB)", "L_p (dB)", "A (dB)", "L_pA (dB(A))"],
+                    &r.nominal_hz,
+                    &[&r.velocity_db, &r.transfer_db, &r.room_db, &r.a_weighting_db, &r.room_dba],
+                )?;
+            } else {
+                let limit: Vec<f64> = r.room_db.iter().zip(&a.band_margin_db).map(|(l, m)| l + m).collect();
+                band_table(
+                    h,
+                    &id,
+                    &["L_v (dB)", "transfer (dB)", "L_p (dB)", "limit (dB)", "margin (dB)", "A (dB)", "L_pA (dB(A))"],
+                    &r.nominal_hz,
+                    &[
+                        &r.velocity_db,
+                        &r.transfer_db,
+                        &r.room_db,
+                        &limit,
+                        &a.band_margin_db,
+                        &r.a_weighting_db,
+                        &r.room_dba,
+                    ],
+                )?;
+            }
+        }
     }
     writeln!(h, "</section>")
 }

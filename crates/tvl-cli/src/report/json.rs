@@ -23,6 +23,8 @@ use crate::optimize::{Design, Outcome, Sensitivity};
 struct JsonExcited<'a> {
     track: &'a str,
     kind: &'a str,
+    /// `name=…` of the excitation, else its kind.
+    name: &'a str,
     component: &'a str,
     nominal_hz: &'a [f64],
     force_db: Vec<f64>,
@@ -35,6 +37,7 @@ fn json_excited<'a>(sol: &'a ModelSolution, x: &'a Excited) -> JsonExcited<'a> {
     JsonExcited {
         track: &sol.tracks[x.track].name,
         kind: x.kind,
+        name: &x.name,
         component: &x.component,
         nominal_hz: &sol.tracks[x.track].bands.layout.nominal_hz,
         force_db: x.force_db(),
@@ -45,7 +48,14 @@ fn json_excited<'a>(sol: &'a ModelSolution, x: &'a Excited) -> JsonExcited<'a> {
 
 #[derive(Serialize)]
 struct JsonLimit<'a> {
-    limit_dba: f64,
+    /// The receiver's name (the limit's, else its transfer's).
+    receiver: &'a str,
+    /// The dB(A) limit; null for a per-band limit alone.
+    limit_dba: Option<f64>,
+    /// The per-band limits on the unweighted room L_p, dB re 20 µPa (empty: none).
+    band_limits: Vec<JsonBandLimit>,
+    /// The safety margin, dB: pass is every level ≤ its limit − this.
+    safety_margin_db: f64,
     transfer: &'a str,
     transfer_method: &'a str,
     all_pass: bool,
@@ -55,13 +65,35 @@ struct JsonLimit<'a> {
 }
 
 #[derive(Serialize)]
+struct JsonBandLimit {
+    nominal_hz: f64,
+    limit_db: f64,
+}
+
+#[derive(Serialize)]
+struct JsonUnder<'a> {
+    /// The excitation's name; null: the track's loads as given.
+    excitation: Option<&'a str>,
+    total_dba: f64,
+    margin_db: f64,
+    pass: bool,
+}
+
+#[derive(Serialize)]
 struct JsonAssessment<'a> {
     track: &'a str,
     /// The track's cost per metre (`null` without `cost` statements).
     cost_per_m: Option<f64>,
+    /// The governing excitation (null: the track's loads as given).
+    excitation: Option<&'a str>,
     total_dba: f64,
+    /// limit − level of the criterion nearest to failing, dB.
     margin_db: f64,
+    /// The dB(A) limit − total (null without a dB(A) limit).
+    dba_margin_db: Option<f64>,
     pass: bool,
+    /// Each excitation's verdict, file order.
+    under: Vec<JsonUnder<'a>>,
     nominal_hz: &'a [f64],
     floor_velocity_db: &'a [f64],
     floor_velocity_db_re_5e8: &'a [f64],
@@ -69,11 +101,21 @@ struct JsonAssessment<'a> {
     room_db: &'a [f64],
     a_weighting_db: &'a [f64],
     room_dba: &'a [f64],
+    /// Per band, the band's limit − L_p, dB (absent without per-band limits).
+    #[serde(skip_serializing_if = "<[f64]>::is_empty")]
+    band_margin_db: &'a [f64],
 }
 
 fn json_limit<'a>(model: &Model, sol: &'a ModelSolution, l: &'a LimitReport) -> JsonLimit<'a> {
     JsonLimit {
+        receiver: &l.receiver,
         limit_dba: l.limit_dba,
+        band_limits: l
+            .band_limits
+            .iter()
+            .map(|&(n, v)| JsonBandLimit { nominal_hz: tvl_parser::ir::Bands::nominal(n), limit_db: v })
+            .collect(),
+        safety_margin_db: l.safety_margin_db,
         transfer: &l.transfer,
         transfer_method: l.method.as_str(),
         all_pass: l.all_pass(),
@@ -84,9 +126,22 @@ fn json_limit<'a>(model: &Model, sol: &'a ModelSolution, l: &'a LimitReport) -> 
             .map(|a| JsonAssessment {
                 track: &sol.tracks[a.track].name,
                 cost_per_m: model.track_cost(a.track),
+                excitation: a.excitation.as_deref(),
                 total_dba: a.levels.total_dba,
                 margin_db: a.margin_db,
+                dba_margin_db: a.dba_margin_db,
                 pass: a.pass,
+                under: a
+                    .under
+                    .iter()
+                    .map(|j| JsonUnder {
+                        excitation: j.excitation.as_deref(),
+                        total_dba: j.levels.total_dba,
+                        margin_db: j.margin_db,
+                        pass: j.pass,
+                    })
+                    .collect(),
+                band_margin_db: &a.band_margin_db,
                 nominal_hz: &a.levels.nominal_hz,
                 floor_velocity_db: &a.levels.velocity_db,
                 floor_velocity_db_re_5e8: &a.levels.velocity_db_din,
@@ -118,8 +173,13 @@ struct JsonModel<'a> {
     tracks: Vec<JsonTrack<'a>>,
     comparisons: Vec<JsonComparison<'a>>,
     sweeps: Vec<JsonSweep<'a>>,
+    /// The first receiver's limit (as `limits[0]`).
     #[serde(skip_serializing_if = "Option::is_none")]
     limit: Option<JsonLimit<'a>>,
+    /// Every receiver's limit, file order, when the file has several (the
+    /// first is `limit`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    limits: Vec<JsonLimit<'a>>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     excitations: Vec<JsonExcited<'a>>,
 }
@@ -277,7 +337,12 @@ fn json_track(t: &TrackSolution) -> JsonTrack<'_> {
 fn json_model<'a>(s: &Solved<'a>) -> JsonModel<'a> {
     let (sol, model) = (s.solution, s.model);
     JsonModel {
-        limit: s.limit.map(|l| json_limit(model, sol, l)),
+        limit: s.limits.first().map(|l| json_limit(model, sol, l)),
+        limits: if s.limits.len() > 1 {
+            s.limits.iter().map(|l| json_limit(model, sol, l)).collect()
+        } else {
+            Vec::new()
+        },
         excitations: s.excited.iter().map(|x| json_excited(sol, x)).collect(),
         sweeps: sweeps(model, s.sweeps),
         schema_version: 1,
@@ -352,7 +417,10 @@ fn sweeps<'a>(model: &'a Model, sweeps: &'a [SweepSolution]) -> Vec<JsonSweep<'a
 
 #[derive(Serialize)]
 struct JsonOptimize<'a> {
+    /// The first receiver's dB(A) limit (null: none).
     limit_dba: f64,
+    /// Every receiver's limit, file order.
+    receivers: &'a [crate::optimize::ReceiverLimit],
     designs: u64,
     compliant: u64,
     cheapest: Option<&'a Design>,
@@ -369,6 +437,7 @@ struct JsonOptimize<'a> {
 pub fn optimize(w: &mut dyn Write, o: &Outcome) -> io::Result<()> {
     let j = JsonOptimize {
         limit_dba: o.limit_dba,
+        receivers: &o.receivers,
         designs: o.designs,
         compliant: o.compliant,
         cheapest: o.cheapest.as_ref(),

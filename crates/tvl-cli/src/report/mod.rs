@@ -30,8 +30,8 @@ pub struct Solved<'a> {
     pub tree: &'a SyntaxTree,
     pub solution: &'a ModelSolution,
     pub sweeps: &'a [SweepSolution],
-    /// The `limit` assessment, when the file has a `limit`.
-    pub limit: Option<&'a LimitReport>,
+    /// The assessment of each receiver's `limit`, file order (empty: none).
+    pub limits: &'a [LimitReport],
     /// The tracks under an `excitation` (band force in place of the unit load).
     pub excited: &'a [Excited],
 }

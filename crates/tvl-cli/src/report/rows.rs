@@ -134,6 +134,9 @@ pub struct Row<'a> {
     /// The `transfer` of a `limit` row, and its method.
     pub transfer: &'a str,
     pub transfer_method: &'a str,
+    /// The receiver (the `limit`) a limit or design row is of; empty on a
+    /// design's rows of all receivers together.
+    pub receiver: &'a str,
     pub frequency_hz: Option<f64>,
     /// A third-octave band's nominal centre.
     pub band_hz: Option<f64>,
@@ -157,6 +160,7 @@ impl<'a> Row<'a> {
             load: "",
             transfer: "",
             transfer_method: "",
+            receiver: "",
             frequency_hz: None,
             band_hz: None,
             sweep_point: None,
@@ -171,7 +175,7 @@ impl<'a> Row<'a> {
 
 /// The fixed columns of every CSV that tvl writes, in order; the parameter
 /// columns ([`parameter_columns`]) follow them.
-pub const COLUMNS: [&str; 15] = [
+pub const COLUMNS: [&str; 16] = [
     "table",
     "track",
     "reference",
@@ -187,6 +191,7 @@ pub const COLUMNS: [&str; 15] = [
     "value",
     "value_im",
     "unit",
+    "receiver",
 ];
 
 /// The units of the [`Value`]s, as the `unit` column writes them (ASCII, so
@@ -272,7 +277,7 @@ pub fn solve<'a>(s: &Solved<'a>, what: SolveRows, sink: &mut Sink<'_, 'a>) -> io
         for (i, &nom) in t.bands.layout.nominal_hz.iter().enumerate() {
             let row = |q, v, u| Row {
                 node: &x.component,
-                load: x.kind,
+                load: &x.name,
                 band_hz: Some(nom),
                 ..Row::new(Table::Excitations, &t.name, q, Value::Real(v), u)
             };
@@ -281,16 +286,19 @@ pub fn solve<'a>(s: &Solved<'a>, what: SolveRows, sink: &mut Sink<'_, 'a>) -> io
             sink(&row("floor_velocity_db_re_5e8", din[i], DB_V_DIN))?;
         }
     }
-    if let Some(l) = s.limit {
+    for l in s.limits {
         let (transfer, transfer_method) = (l.transfer.as_str(), l.method.as_str());
+        let receiver = l.receiver.as_str();
         let cheapest = super::cheapest_passing(s.model, l).map(|(a, _)| a.track);
-        let file = |q, v, u| Row { transfer, transfer_method, ..Row::new(Table::Limit, "", q, v, u) };
-        sink(&file("limit_dba", Value::Real(l.limit_dba), DBA))?;
+        let file = |q, v, u| Row { transfer, transfer_method, receiver, ..Row::new(Table::Limit, "", q, v, u) };
+        sink(&file("limit_dba", Value::Real(l.limit_dba.unwrap_or(f64::NAN)), DBA))?;
+        sink(&file("safety_margin_db", Value::Real(l.safety_margin_db), DB))?;
         sink(&file("all_pass", Value::Flag(l.all_pass()), FLAG))?;
         for a in &l.tracks {
             let track = sol.tracks[a.track].name.as_str();
-            let load = s.excited.iter().find(|x| x.track == a.track).map_or(WRITTEN, |x| x.kind);
-            let row = |q, v, u| Row { load, transfer, transfer_method, ..Row::new(Table::Limit, track, q, v, u) };
+            let load = a.excitation.as_deref().unwrap_or(WRITTEN);
+            let row =
+                |q, v, u| Row { load, transfer, transfer_method, receiver, ..Row::new(Table::Limit, track, q, v, u) };
             sink(&row("cost_per_m", Value::Real(s.model.track_cost(a.track).unwrap_or(f64::NAN)), PER_M))?;
             sink(&row("total_dba", Value::Real(a.levels.total_dba), DBA))?;
             sink(&row("margin_db", Value::Real(a.margin_db), DB))?;
@@ -299,13 +307,14 @@ pub fn solve<'a>(s: &Solved<'a>, what: SolveRows, sink: &mut Sink<'_, 'a>) -> io
         }
         for a in &l.tracks {
             let track = sol.tracks[a.track].name.as_str();
-            let load = s.excited.iter().find(|x| x.track == a.track).map_or(WRITTEN, |x| x.kind);
+            let load = a.excitation.as_deref().unwrap_or(WRITTEN);
             let lv = &a.levels;
             for (i, &nom) in lv.nominal_hz.iter().enumerate() {
                 let row = |q, v, u| Row {
                     load,
                     transfer,
                     transfer_method,
+                    receiver,
                     band_hz: Some(nom),
                     ..Row::new(Table::LimitBands, track, q, Value::Real(v), u)
                 };
@@ -315,6 +324,10 @@ pub fn solve<'a>(s: &Solved<'a>, what: SolveRows, sink: &mut Sink<'_, 'a>) -> io
                 sink(&row("room_db", lv.room_db[i], DB_P))?;
                 sink(&row("a_weighting_db", lv.a_weighting_db[i], DB))?;
                 sink(&row("room_dba", lv.room_dba[i], DBA))?;
+                if let Some(&m) = a.band_margin_db.get(i) {
+                    sink(&row("band_limit_db", lv.room_db[i] + m, DB_P))?;
+                    sink(&row("band_margin_db", m, DB))?;
+                }
             }
         }
     }
@@ -444,10 +457,21 @@ pub fn solve<'a>(s: &Solved<'a>, what: SolveRows, sink: &mut Sink<'_, 'a>) -> io
 /// `--all` (`all` in the JSON), else those of the shortlist, the front and
 /// the cheapest, each once, in the search order; `design` is the design's
 /// `index` in the search order.
-pub fn optimize<'a>(limit: (f64, &'a str, &'a str), o: &'a Outcome, sink: &mut Sink<'_, 'a>) -> io::Result<()> {
+pub fn optimize<'a>(o: &'a Outcome, sink: &mut Sink<'_, 'a>) -> io::Result<()> {
     use unit::*;
-    let (limit_dba, transfer, transfer_method) = limit;
-    sink(&Row { transfer, transfer_method, ..Row::new(Table::Limit, "", "limit_dba", Value::Real(limit_dba), DBA) })?;
+    for r in &o.receivers {
+        let row = |q, v, u| Row {
+            transfer: &r.transfer,
+            transfer_method: &r.transfer_method,
+            receiver: &r.receiver,
+            ..Row::new(Table::Limit, "", q, v, u)
+        };
+        sink(&row("limit_dba", Value::Real(r.limit_dba.unwrap_or(f64::NAN)), DBA))?;
+        sink(&row("safety_margin_db", Value::Real(r.safety_margin_db), DB))?;
+        for &(hz, v) in &r.band_limits {
+            sink(&Row { band_hz: Some(hz), ..row("band_limit_db", Value::Real(v), DB_P) })?;
+        }
+    }
     // A design by its place in the search order and its track.
     let key = |d: &'a Design| (d.index, d.track.as_str());
     let front: BTreeSet<_> = o.pareto.iter().map(key).collect();
@@ -473,9 +497,23 @@ pub fn optimize<'a>(limit: (f64, &'a str, &'a str), o: &'a Outcome, sink: &mut S
         sink(&row("total_dba", Value::Real(d.total_dba), DBA))?;
         sink(&row("margin_db", Value::Real(d.margin_db), DB))?;
         sink(&row("pass", Value::Flag(d.pass), FLAG))?;
+        sink(&row("exceedance_db", Value::Real(d.exceedance_db), DB))?;
         sink(&row("pareto", Value::Flag(front.contains(&key(d))), FLAG))?;
         sink(&row("shortlist", Value::Flag(short.contains(&key(d))), FLAG))?;
         sink(&row("cheapest", Value::Flag(cheapest == Some(key(d))), FLAG))?;
+        // Per receiver, under its governing excitation (the `load` column).
+        for r in &d.receivers {
+            let row = |q, v, u| Row {
+                receiver: &r.receiver,
+                load: r.excitation.as_deref().unwrap_or(""),
+                design: Some(d.index as usize),
+                parameters: Parameters::Chosen(&d.choices),
+                ..Row::new(Table::Designs, &d.track, q, v, u)
+            };
+            sink(&row("total_dba", Value::Real(r.total_dba), DBA))?;
+            sink(&row("margin_db", Value::Real(r.margin_db), DB))?;
+            sink(&row("pass", Value::Flag(r.pass), FLAG))?;
+        }
     }
     Ok(())
 }

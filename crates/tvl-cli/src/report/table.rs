@@ -17,7 +17,7 @@ use crate::optimize::{Design, Outcome};
 pub fn solve(w: &mut dyn Write, s: &Solved) -> io::Result<()> {
     tracks(w, s)?;
     excited(w, s, s.excited)?;
-    if let Some(l) = s.limit {
+    for l in s.limits {
         limit(w, s, l)?;
     }
     sweeps(w, s, s.tree, s.sweeps)
@@ -118,7 +118,12 @@ fn excited(w: &mut dyn Write, s: &Solved, excited: &[Excited]) -> io::Result<()>
         let (lv, din) = x.velocity_db();
         let f = x.force_db();
         writeln!(w)?;
-        writeln!(w, "track {} under its {} at {} (band force replaces the unit load)", t.name, x.kind, x.component)?;
+        let name = if x.name != x.kind { format!(" {}", x.name) } else { String::new() };
+        writeln!(
+            w,
+            "track {} under its {}{name} at {} (band force replaces the unit load)",
+            t.name, x.kind, x.component
+        )?;
         writeln!(w, "  {:>8}  {:>12}  {:>12}  {:>12}", "band Hz", "F dB", "L_v dB", "L_v dB")?;
         writeln!(w, "  {:>8}  {:>12}  {:>12}  {:>12}", "", "re 1 N", "re 1e-9 m/s", "re 5e-8 m/s")?;
         for (i, nom) in t.bands.layout.nominal_hz.iter().enumerate() {
@@ -128,24 +133,52 @@ fn excited(w: &mut dyn Write, s: &Solved, excited: &[Excited]) -> io::Result<()>
     Ok(())
 }
 
-/// The noise-limit section: per track the room levels per band, the total in
-/// dB(A), pass/fail and the margin; then how many tracks meet it and the
-/// cheapest of them.
+/// One receiver's noise-limit section: per track the room levels per band
+/// (and the per-band limit, if any), the total in dB(A), pass/fail and the
+/// margin under the governing excitation (each excitation's total when there
+/// are several); then how many tracks meet it and the cheapest of them.
 fn limit(w: &mut dyn Write, s: &Solved, l: &LimitReport) -> io::Result<()> {
     writeln!(w)?;
+    let what = match l.limit_dba {
+        Some(x) => format!("noise limit {} dB(A)", number::level(x)),
+        None => "per-band noise limit".to_string(),
+    };
+    let whom = if s.limits.len() > 1 || l.receiver != l.transfer {
+        format!(" at receiver {}", l.receiver)
+    } else {
+        String::new()
+    };
     writeln!(
         w,
-        "noise limit {} dB(A) in the room, transfer {} ({} method): L_p = L_v(re 1e-9 m/s) + transfer",
-        number::level(l.limit_dba),
+        "{what} in the room{whom}, transfer {} ({} method): L_p = L_v(re 1e-9 m/s) + transfer",
         l.transfer,
         l.method.as_str()
     )?;
+    let bands = !l.band_limits.is_empty();
+    if bands && l.limit_dba.is_some() {
+        writeln!(w, "  and per band: L_p ≤ the band's limit (unweighted, dB re 20 µPa)")?;
+    }
+    if l.safety_margin_db != 0.0 {
+        writeln!(
+            w,
+            "  safety margin {} dB: a track passes when every level is at most its limit − {} dB (margins below are limit − level)",
+            number::level(l.safety_margin_db),
+            number::level(l.safety_margin_db)
+        )?;
+    }
     for a in &l.tracks {
         let r = &a.levels;
         writeln!(w)?;
-        let under = match s.excited.iter().find(|x| x.track == a.track) {
-            Some(x) => format!(" (under its {} at {})", x.kind, x.component),
-            None => String::new(),
+        let under = match (
+            &a.excitation,
+            s.excited.iter().find(|x| x.track == a.track && Some(&x.name) == a.excitation.as_ref()),
+        ) {
+            (Some(_), Some(x)) if a.under.len() > 1 => {
+                format!(" (under its {} {} at {}, the worst of {})", x.kind, x.name, x.component, a.under.len())
+            }
+            (Some(_), Some(x)) if x.name != x.kind => format!(" (under its {} {} at {})", x.kind, x.name, x.component),
+            (Some(_), Some(x)) => format!(" (under its {} at {})", x.kind, x.component),
+            _ => String::new(),
         };
         let cost =
             s.model.track_cost(a.track).map(|c| format!(", cost {} per m", number::money(c))).unwrap_or_default();
@@ -157,33 +190,69 @@ fn limit(w: &mut dyn Write, s: &Solved, l: &LimitReport) -> io::Result<()> {
             if a.pass { "PASS" } else { "FAIL" },
             number::signed(a.margin_db)
         )?;
-        writeln!(
-            w,
-            "  {:>8}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}",
-            "band Hz", "L_v dB", "transfer", "L_p dB", "A dB", "L_pA dBA"
-        )?;
-        for i in 0..r.nominal_hz.len() {
+        if a.under.len() > 1 {
+            for j in &a.under {
+                writeln!(
+                    w,
+                    "  under {}: {} dB(A), margin {} dB, {}",
+                    j.excitation.as_deref().unwrap_or("its loads"),
+                    number::level(j.levels.total_dba),
+                    number::signed(j.margin_db),
+                    if j.pass { "PASS" } else { "FAIL" }
+                )?;
+            }
+        }
+        if bands {
+            writeln!(
+                w,
+                "  {:>8}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}",
+                "band Hz", "L_v dB", "transfer", "L_p dB", "limit dB", "margin dB", "A dB", "L_pA dBA"
+            )?;
+        } else {
             writeln!(
                 w,
                 "  {:>8}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}",
-                hz(r.nominal_hz[i]),
-                db(r.velocity_db[i]),
-                db(r.transfer_db[i]),
-                db(r.room_db[i]),
-                db(r.a_weighting_db[i]),
-                db(r.room_dba[i])
+                "band Hz", "L_v dB", "transfer", "L_p dB", "A dB", "L_pA dBA"
             )?;
+        }
+        for i in 0..r.nominal_hz.len() {
+            if bands {
+                let m = a.band_margin_db.get(i).copied().unwrap_or(f64::NAN);
+                writeln!(
+                    w,
+                    "  {:>8}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}",
+                    hz(r.nominal_hz[i]),
+                    db(r.velocity_db[i]),
+                    db(r.transfer_db[i]),
+                    db(r.room_db[i]),
+                    db(r.room_db[i] + m),
+                    number::signed(m),
+                    db(r.a_weighting_db[i]),
+                    db(r.room_dba[i])
+                )?;
+            } else {
+                writeln!(
+                    w,
+                    "  {:>8}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}",
+                    hz(r.nominal_hz[i]),
+                    db(r.velocity_db[i]),
+                    db(r.transfer_db[i]),
+                    db(r.room_db[i]),
+                    db(r.a_weighting_db[i]),
+                    db(r.room_dba[i])
+                )?;
+            }
         }
     }
     let failed = l.tracks.iter().filter(|a| !a.pass).count();
     writeln!(w)?;
     let (met, n) = (l.tracks.len() - failed, l.tracks.len());
     let verb = if met == 1 { "meets" } else { "meet" };
-    writeln!(w, "{met} of {n} tracks {verb} the limit")?;
+    writeln!(w, "{met} of {n} tracks {verb} the limit{whom}")?;
     if let Some((a, c)) = super::cheapest_passing(s.model, l) {
         writeln!(
             w,
-            "cheapest track that meets the limit: {} (cost {} per m, {} dB(A))",
+            "cheapest track that meets the limit{whom}: {} (cost {} per m, {} dB(A))",
             s.track(a.track),
             number::money(c),
             number::level(a.levels.total_dba)
@@ -287,16 +356,37 @@ pub fn describe(d: &Design) -> String {
 /// of the optimum to each choice.
 pub fn optimize(w: &mut dyn Write, name: &str, o: &Outcome) -> io::Result<()> {
     let money = |c: Option<f64>| c.map_or_else(String::new, number::money);
-    writeln!(
-        w,
-        "{name}: {} designs, {} meet the limit of {} dB(A)",
-        o.designs,
-        o.compliant,
-        number::level(o.limit_dba)
-    )?;
+    // One receiver with a dB(A) limit alone and one excitation: levels say it all.
+    let simple = match o.receivers.as_slice() {
+        [r] => r.band_limits.is_empty() && r.limit_dba.is_some() && r.safety_margin_db == 0.0,
+        _ => false,
+    } && !o.several_excitations;
+    if simple {
+        writeln!(
+            w,
+            "{name}: {} designs, {} meet the limit of {} dB(A)",
+            o.designs,
+            o.compliant,
+            number::level(o.limit_dba)
+        )?;
+    } else {
+        let limits: Vec<String> = o.receivers.iter().map(crate::optimize::describe_limit).collect();
+        writeln!(
+            w,
+            "{name}: {} designs, {} meet the limit{} {}",
+            o.designs,
+            o.compliant,
+            if limits.len() == 1 { "" } else { "s" },
+            limits.join("; ")
+        )?;
+    }
     writeln!(w)?;
+    let governing = |d: &Design| {
+        let exc = d.excitation.as_ref().map(|e| format!(" under {e}")).unwrap_or_default();
+        format!("receiver {}{exc}", d.receiver)
+    };
     match &o.cheapest {
-        Some(d) => {
+        Some(d) if simple => {
             writeln!(
                 w,
                 "cheapest design that meets the limit: {}\n  cost {} per m, {} dB(A), margin {} dB",
@@ -306,28 +396,72 @@ pub fn optimize(w: &mut dyn Write, name: &str, o: &Outcome) -> io::Result<()> {
                 number::signed(d.margin_db)
             )?;
         }
+        Some(d) => {
+            writeln!(
+                w,
+                "cheapest design that meets the limits: {}\n  cost {} per m; governing: {}, {} dB(A), margin {} dB",
+                describe(d),
+                money(d.cost_per_m),
+                governing(d),
+                number::level(d.total_dba),
+                number::signed(d.margin_db)
+            )?;
+            for r in &d.receivers {
+                let exc = r.excitation.as_ref().map(|e| format!(" under {e}")).unwrap_or_default();
+                writeln!(
+                    w,
+                    "  receiver {}{exc}: {} dB(A), margin {} dB, {}",
+                    r.receiver,
+                    number::level(r.total_dba),
+                    number::signed(r.margin_db),
+                    if r.pass { "PASS" } else { "FAIL" }
+                )?;
+            }
+        }
         None => writeln!(w, "no design with a cost meets the limit")?,
     }
     let rows = |w: &mut dyn Write, title: &str, list: &[Design]| -> io::Result<()> {
         writeln!(w)?;
         writeln!(w, "{title}")?;
-        writeln!(w, "  {:>10}  {:>8}  {:>5}  design", "cost /m", "dB(A)", "")?;
+        if simple {
+            writeln!(w, "  {:>10}  {:>8}  {:>5}  design", "cost /m", "dB(A)", "")?;
+        } else {
+            writeln!(w, "  {:>10}  {:>8}  {:>8}  {:>5}  design (governing)", "cost /m", "over dB", "dB(A)", "")?;
+        }
         for d in list {
-            writeln!(
-                w,
-                "  {:>10}  {:>8}  {:>5}  {}",
-                money(d.cost_per_m),
-                number::level(d.total_dba),
-                if d.pass { "PASS" } else { "FAIL" },
-                describe(d)
-            )?;
+            if simple {
+                writeln!(
+                    w,
+                    "  {:>10}  {:>8}  {:>5}  {}",
+                    money(d.cost_per_m),
+                    number::level(d.total_dba),
+                    if d.pass { "PASS" } else { "FAIL" },
+                    describe(d)
+                )?;
+            } else {
+                writeln!(
+                    w,
+                    "  {:>10}  {:>8}  {:>8}  {:>5}  {} ({})",
+                    money(d.cost_per_m),
+                    number::signed(d.exceedance_db),
+                    number::level(d.total_dba),
+                    if d.pass { "PASS" } else { "FAIL" },
+                    describe(d),
+                    governing(d)
+                )?;
+            }
         }
         Ok(())
     };
     if o.shortlist.len() > 1 {
         rows(w, &format!("Shortlist (the {} cheapest that meet the limit):", o.shortlist.len()), &o.shortlist)?;
     }
-    rows(w, "Pareto front (cost against room level):", &o.pareto)?;
+    let front = if simple {
+        "Pareto front (cost against room level):"
+    } else {
+        "Pareto front (cost against the governing exceedance over limit − margin):"
+    };
+    rows(w, front, &o.pareto)?;
     if !o.sensitivity.is_empty() {
         writeln!(w)?;
         let of = if o.cheapest.is_some() { "the cheapest compliant design" } else { "the quietest design" };

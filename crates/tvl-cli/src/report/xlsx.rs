@@ -42,13 +42,14 @@ pub struct Input<'a> {
 
 /// The label columns of a sheet, in order (those of [`rows::COLUMNS`] but
 /// `table`, `quantity`, `value`, `value_im` and `unit`).
-const LABELS: [&str; 10] = [
+const LABELS: [&str; 11] = [
     "track",
     "reference",
     "node",
     "load",
     "transfer",
     "transfer_method",
+    "receiver",
     "frequency_hz",
     "band_hz",
     "sweep_point",
@@ -56,8 +57,19 @@ const LABELS: [&str; 10] = [
 ];
 
 /// The labels of a row as a key: its sheet row.
-type Key<'a> =
-    (&'a str, &'a str, &'a str, &'a str, &'a str, &'a str, Option<u64>, Option<u64>, Option<usize>, Option<usize>);
+type Key<'a> = (
+    &'a str,
+    &'a str,
+    &'a str,
+    &'a str,
+    &'a str,
+    &'a str,
+    &'a str,
+    Option<u64>,
+    Option<u64>,
+    Option<usize>,
+    Option<usize>,
+);
 
 fn key<'a>(r: &Row<'a>) -> Key<'a> {
     (
@@ -67,6 +79,7 @@ fn key<'a>(r: &Row<'a>) -> Key<'a> {
         r.load,
         r.transfer,
         r.transfer_method,
+        r.receiver,
         r.frequency_hz.map(f64::to_bits),
         r.band_hz.map(f64::to_bits),
         r.sweep_point,
@@ -98,15 +111,15 @@ fn parameter_unit(s: &Solved, column: &str) -> String {
 }
 
 /// The workbook of `tvl optimize --format xlsx`, as bytes.
-pub fn optimize(limit: (f64, &str, &str), outcome: &Outcome, input: &Input) -> Result<Vec<u8>, String> {
-    build(|sink| rows::optimize(limit, outcome, sink), input, &|_| String::new())
+pub fn optimize(outcome: &Outcome, input: &Input) -> Result<Vec<u8>, String> {
+    build(|sink| rows::optimize(outcome, sink), input, &|_| String::new())
 }
 
 /// What the first pass over the rows learns of one table's sheet.
 struct Plan<'a> {
     table: Table,
     /// Per label column: whether a row uses it, and its widest text.
-    labels: [(bool, usize); 10],
+    labels: [(bool, usize); 11],
     /// The parameter columns its rows have (in the order of all of them), with their widest text.
     params: Vec<(String, usize)>,
     /// Per quantity column: name, unit, whether complex.
@@ -143,9 +156,10 @@ fn label<'a>(r: &Row<'a>, i: usize) -> Result<&'a str, Option<f64>> {
         3 => Ok(r.load),
         4 => Ok(r.transfer),
         5 => Ok(r.transfer_method),
-        6 => Err(r.frequency_hz),
-        7 => Err(r.band_hz),
-        8 => Err(r.sweep_point.map(|p| p as f64)),
+        6 => Ok(r.receiver),
+        7 => Err(r.frequency_hz),
+        8 => Err(r.band_hz),
+        9 => Err(r.sweep_point.map(|p| p as f64)),
         _ => Err(r.design.map(|d| d as f64)),
     }
 }
@@ -182,7 +196,7 @@ fn build<'a>(
             None => {
                 plans.push(Plan {
                     table: r.table,
-                    labels: [(false, 0); 10],
+                    labels: [(false, 0); 11],
                     params: Vec::new(),
                     quantities: Vec::new(),
                     rows: 0,

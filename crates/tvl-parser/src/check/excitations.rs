@@ -13,14 +13,15 @@ use crate::registry::{roughness_schema, transfer_schema, ParamType, Registry};
 use crate::syntax::{Ident, Item, Quantity, Stmt, StmtKind, TrackBlock, Value};
 use crate::units::{self, Dimension};
 
-/// Lower every `transfer` and the `limit` statement. `tracks` is given when all
-/// tracks lowered: then the limit's transfer must cover every band of every track.
+/// Lower every `transfer` and `limit` statement (one per receiver). `tracks`
+/// is given when all tracks lowered: then each limit's transfer, and its
+/// per-band limit if it has one, must cover every band of every track.
 pub(super) fn lower_levels(
     stmts: &[&Stmt],
     broken: &[String],
     tracks: Option<&[ir::Track]>,
     cx: &mut Cx,
-) -> (Vec<ir::Transfer>, Option<ir::Limit>) {
+) -> (Vec<ir::Transfer>, Vec<ir::Limit>) {
     let schema = transfer_schema();
     let mut transfers: Vec<ir::Transfer> = Vec::new();
     // Name → (index in `transfers` if it lowered, name span, statement span).
@@ -101,23 +102,126 @@ pub(super) fn lower_levels(
         }
     }
 
-    let mut limit: Option<ir::Limit> = None;
-    let mut first_limit: Option<Span> = None;
+    let mut limits: Vec<ir::Limit> = Vec::new();
+    // Receiver name → the span that named it (the name, else the statement).
+    let mut receivers: Vec<(String, Span)> = Vec::new();
     for s in stmts {
-        let StmtKind::Limit { level, options } = &s.kind else { continue };
-        if let Some(first) = first_limit {
+        let StmtKind::Limit { name, level, values, options } = &s.kind else { continue };
+        let level_dba = match level {
+            Some(q) => level_of(q, &["dBA", "dB(A)"], "the limit", "limit 32dBA", cx).map(Some),
+            None => Some(None),
+        };
+        let owner = "`limit`".to_string();
+        let mut read = banded(values, options, &owner, cx);
+        let mut pending = std::mem::take(&mut read.pending);
+        let mut ok = read.ok && level_dba.is_some();
+        let mut margin: Option<(f64, Span)> = None;
+        let mut rest = Vec::new();
+        for o in std::mem::take(&mut read.rest) {
+            if o.key.text != "margin" {
+                rest.push(o);
+                continue;
+            }
+            if let Some((_, first)) = margin {
+                cx.push(
+                    Diagnostic::new(Code::DuplicateParam, o.key.span, "`margin` is given twice")
+                        .with_label("again here")
+                        .with_related(first, "first given here")
+                        .with_help("give the safety margin once"),
+                );
+                ok = false;
+                continue;
+            }
+            match &o.value {
+                Some(Value::Quantity(q)) => match level_of(q, &["dB"], "the safety margin", "margin=3dB", cx) {
+                    Some(m) if m >= 0.0 => margin = Some((m, o.span)),
+                    Some(_) => {
+                        cx.push(
+                            Diagnostic::new(
+                                Code::Range,
+                                q.span,
+                                format!("a safety margin must not be below zero, found {}", q.span_text_hint()),
+                            )
+                            .with_label("below zero")
+                            .with_help("the margin is subtracted from the limit: write e.g. `margin=3dB` (or none)"),
+                        );
+                        ok = false;
+                    }
+                    None => ok = false,
+                },
+                other => {
+                    let span = other.as_ref().map_or(o.span, Value::span);
+                    cx.push(
+                        Diagnostic::new(Code::Syntax, span, "`margin` takes a level difference in dB")
+                            .with_label("expected a level")
+                            .with_help("write e.g. `limit 32dBA transfer=building margin=3dB`"),
+                    );
+                    ok = false;
+                }
+            }
+        }
+        let transfer = limit_transfer(&rest, s.span, &names, broken, cx);
+        let mut bands: Vec<(i32, f64, Span)> = Vec::new();
+        for (bv, at) in &read.values {
+            let mark = cx.diags.len();
+            let n = band_of(&bv.band, "band centre", cx);
+            let value = band_limit_of(&bv.value, cx);
+            let dup = n.and_then(|n| bands.iter().find(|(b, ..)| *b == n)).map(|b| b.2);
+            if let (Some(n), Some(first)) = (n, dup) {
+                cx.push(
+                    Diagnostic::new(
+                        Code::DuplicateParam,
+                        bv.span,
+                        format!("the {} Hz band is given twice", short(Bands::nominal(n))),
+                    )
+                    .with_label("again here")
+                    .with_related(first, "first given here")
+                    .with_help("give each band once"),
+                );
+            }
+            from_file(cx, mark, at, bv.span, &mut pending);
+            match (n, value, dup) {
+                (Some(n), Some(v), None) => bands.push((n, v, bv.span)),
+                _ => ok = false,
+            }
+        }
+        cx.diags.extend(pending.into_iter().map(|p| p.1));
+        if level.is_none() && read.values.is_empty() && read.ok {
             cx.push(
-                Diagnostic::new(Code::Structure, s.span, "a second `limit` statement")
-                    .with_label("second")
-                    .with_related(first, "first here")
-                    .with_help("a file has one noise limit; every track is assessed against it"),
+                Diagnostic::new(Code::MissingParam, s.span, "`limit` gives no level")
+                    .with_label("no dB(A) level and no `BAND=LEVEL`")
+                    .with_help(
+                        "give the A-weighted limit (`limit 32dBA transfer=…`), per-band limits \
+                         (`limit transfer=… 20Hz=45dB 25Hz=42dB …`), or both",
+                    ),
+            );
+            ok = false;
+        }
+        let Some((t, t_span, t_name)) = transfer else { continue };
+        let receiver = name.as_ref().map_or((t_name, s.span), |n| (n.text.clone(), n.span));
+        if let Some((_, first)) = receivers.iter().find(|r| r.0 == receiver.0) {
+            let help = if name.is_some() {
+                "receiver names are unique in a file: rename one of them".to_string()
+            } else {
+                format!(
+                    "a limit without a name is named after its transfer: name each receiver, \
+                     e.g. `limit bedroom 32dBA transfer={}`",
+                    receiver.0
+                )
+            };
+            cx.push(
+                Diagnostic::new(
+                    Code::DuplicateName,
+                    receiver.1,
+                    format!("a receiver named `{}` is already limited", receiver.0),
+                )
+                .with_label("second limit")
+                .with_related(*first, "first here")
+                .with_help(help),
             );
             continue;
         }
-        first_limit = Some(s.span);
-        let level = level_of(level, &["dBA", "dB(A)"], "the limit", "limit 32dBA", cx);
-        let transfer = limit_transfer(options, s.span, &names, broken, cx);
-        let (Some(level_dba), Some((t, t_span))) = (level, transfer) else { continue };
+        receivers.push(receiver.clone());
         let Some(t) = t else { continue }; // the transfer itself has errors
         if let Some(tracks) = tracks {
             let tr = &transfers[t];
@@ -145,30 +249,85 @@ pub(super) fn lower_levels(
                         ),
                     );
                 }
+                let missing: Vec<String> = track
+                    .bands
+                    .numbers()
+                    .filter(|&n| !bands.iter().any(|b| b.0 == n))
+                    .map(|n| short(Bands::nominal(n)))
+                    .collect();
+                if ok && !bands.is_empty() && !missing.is_empty() {
+                    cx.push(
+                        Diagnostic::new(
+                            Code::Frequency,
+                            s.span,
+                            format!(
+                                "the per-band limit of receiver `{}` has no value for the {} Hz band{} of track `{}`",
+                                receiver.0,
+                                missing.join(", "),
+                                if missing.len() == 1 { "" } else { "s" },
+                                track.name
+                            ),
+                        )
+                        .with_label("incomplete")
+                        .with_help(
+                            "a per-band limit bounds every band a track reports: give each (a band without a \
+                             criterion takes a value no design reaches, e.g. `250Hz=120dB`), or narrow the \
+                             `bands` statement",
+                        ),
+                    );
+                    ok = false;
+                }
             }
         }
+        if !ok {
+            continue;
+        }
+        bands.sort_by_key(|b| b.0);
         let source = cx.source(s.span);
-        limit = Some(ir::Limit { level_dba, transfer: t, source });
+        limits.push(ir::Limit {
+            name: receiver.0,
+            level_dba: level_dba.flatten(),
+            bands: bands.iter().map(|&(n, l, _)| (n, l)).collect(),
+            margin_db: margin.map_or(0.0, |m| m.0),
+            transfer: t,
+            source,
+        });
     }
-    (transfers, limit)
+    (transfers, limits)
 }
 
-/// The `transfer=NAME` of a limit: `Some((index if it lowered, span))`.
+/// A per-band limit: the unweighted room level L_p in `dB` re 20 µPa.
+fn band_limit_of(q: &Quantity, cx: &mut Cx) -> Option<f64> {
+    if let Some(u) = q.unit.as_ref().filter(|u| u.text == "dBA" || u.text == "dB(A)") {
+        cx.push(
+            Diagnostic::new(Code::Unit, u.span, "a per-band limit is an unweighted level in dB, not dB(A)")
+                .with_label("A-weighted")
+                .with_help(
+                    "per-band criteria bound the room's unweighted third-octave level L_p (dB re 20 µPa): \
+                     write e.g. `31.5Hz=56dB`",
+                ),
+        );
+        return None;
+    }
+    level_of(q, &["dB"], "a per-band limit (dB re 20 µPa)", "31.5Hz=56dB", cx)
+}
+
+/// The `transfer=NAME` of a limit: `Some((index if it lowered, span, name))`.
 fn limit_transfer(
     options: &[crate::syntax::Opt],
     at: Span,
     names: &[(String, Option<usize>, Span, Span)],
     broken: &[String],
     cx: &mut Cx,
-) -> Option<(Option<usize>, Span)> {
-    let mut found: Option<(Option<usize>, Span)> = None;
+) -> Option<(Option<usize>, Span, String)> {
+    let mut found: Option<(Option<usize>, Span, String)> = None;
     let mut given: Option<Span> = None;
     let mut ok = true;
     for o in options {
         if o.key.text != "transfer" {
-            let help = match closest(&o.key.text, ["transfer"]) {
+            let help = match closest(&o.key.text, ["transfer", "margin", "file"]) {
                 Some(c) => format!("did you mean `{c}`?"),
-                None => "`limit` takes `transfer=NAME`".to_string(),
+                None => "`limit` takes `transfer=NAME`, `margin=…dB` and `file=\"….csv\"`".to_string(),
             };
             cx.push(
                 Diagnostic::new(Code::UnknownParam, o.key.span, format!("`limit` has no parameter `{}`", o.key.text))
@@ -203,7 +362,7 @@ fn limit_transfer(
             }
         };
         match names.iter().find(|n| n.0 == name.text) {
-            Some(n) => found = Some((n.1, name.span)),
+            Some(n) => found = Some((n.1, name.span, name.text.clone())),
             // A `transfer` line with a syntax error: its error says enough.
             None if broken.contains(&name.text) => ok = false,
             None => {
@@ -287,7 +446,8 @@ pub(super) fn lower_excitations(
     let schema = roughness_schema();
     let mut out = Vec::new();
     for (ti, block) in blocks.iter().enumerate() {
-        let mut first: Option<Span> = None;
+        // Excitation name → where it was named (the `name=` value, else the statement).
+        let mut seen: Vec<(String, Span)> = Vec::new();
         for item in &block.body {
             let Item::Stmt(s) = item else { continue };
             let (target, values, options, is_force) = match &s.kind {
@@ -296,20 +456,66 @@ pub(super) fn lower_excitations(
                 _ => continue,
             };
             let kw = if is_force { "spectrum" } else { "roughness" };
-            if let Some(f) = first {
-                cx.push(
-                    Diagnostic::new(Code::Structure, s.span, "a track has one excitation (`spectrum` or `roughness`)")
-                        .with_label("second excitation")
-                        .with_related(f, "first here")
-                        .with_help("give either a force spectrum or a roughness spectrum, once per track"),
-                );
-                continue;
-            }
-            first = Some(s.span);
             let owner = format!("`{kw} {}`", target.text);
             let mut read = banded(values, options, &owner, cx);
             let mut pending = std::mem::take(&mut read.pending);
             let mut ok = read.ok;
+            let mut name: Option<(String, Span)> = None;
+            let mut rest = Vec::new();
+            for o in std::mem::take(&mut read.rest) {
+                if o.key.text != "name" {
+                    rest.push(o);
+                    continue;
+                }
+                match (&o.value, &name) {
+                    (_, Some((_, first))) => {
+                        cx.push(
+                            Diagnostic::new(Code::DuplicateParam, o.key.span, "`name` is given twice")
+                                .with_label("again here")
+                                .with_related(*first, "first given here")
+                                .with_help("name the excitation once"),
+                        );
+                        ok = false;
+                    }
+                    (Some(Value::Name(n)), None) => name = Some((n.text.clone(), n.span)),
+                    (other, None) => {
+                        let span = other.as_ref().map_or(o.span, Value::span);
+                        cx.push(
+                            Diagnostic::new(Code::Syntax, span, "`name` takes a name, e.g. `name=freight`")
+                                .with_label("expected a name")
+                                .with_help(format!("write e.g. `{kw} {} name=freight …`", target.text)),
+                        );
+                        ok = false;
+                    }
+                }
+            }
+            read.rest = rest;
+            let (ename, at) = name.clone().unwrap_or_else(|| (kw.to_string(), s.span));
+            if let Some((_, first)) = seen.iter().find(|e| e.0 == ename) {
+                cx.push(
+                    Diagnostic::new(
+                        Code::DuplicateName,
+                        at,
+                        format!(
+                            "track `{}` has a second excitation named `{ename}`",
+                            block.name.as_ref().map_or("?", |n| n.text.as_str())
+                        ),
+                    )
+                    .with_label("second")
+                    .with_related(*first, "first here")
+                    .with_help(if name.is_some() {
+                        "the excitations of a track (train types, speeds) have unique names: rename one".to_string()
+                    } else {
+                        format!(
+                            "several excitations of a track are each assessed and the worst governs: name them, \
+                             e.g. `{kw} {} name=freight …`",
+                            target.text
+                        )
+                    }),
+                );
+                continue;
+            }
+            seen.push((ename.clone(), at));
             let (mut wheel_mass, mut contact) = (0.0, 0.0);
             if is_force {
                 for o in &read.rest {
@@ -320,7 +526,9 @@ pub(super) fn lower_excitations(
                             format!("{owner} has no parameter `{}`", o.key.text),
                         )
                         .with_label("unknown parameter")
-                        .with_help("`spectrum` takes only BAND=FORCE pairs, e.g. `20Hz=1.2kN`, and `file=\"….csv\"`"),
+                        .with_help(
+                            "`spectrum` takes only BAND=FORCE pairs, e.g. `20Hz=1.2kN`, `name=…` and `file=\"….csv\"`",
+                        ),
                     );
                     ok = false;
                 }
@@ -449,7 +657,7 @@ pub(super) fn lower_excitations(
                 ir::ExcitationKind::Roughness { bands, wheel_mass, contact }
             };
             let source = cx.source(s.span);
-            out.push(ir::Excitation { track: ti, load: loads[0], kind, source });
+            out.push(ir::Excitation { track: ti, name: ename, load: loads[0], kind, source });
         }
     }
     out

@@ -203,7 +203,9 @@ pub(super) fn line(kind: LineKind, p: Pair<Rule>, base: usize) -> Line {
             StmtKind::Choose { component: idents[0].clone(), param: idents[1].clone(), values, prices, stray }
         }
         Statement::Limit => StmtKind::Limit {
-            level: quantity(find(Rule::quantity).expect("grammar"), base),
+            name: idents.first().cloned(),
+            level: find(Rule::quantity).map(|q| quantity(q, base)),
+            values: band_values(&inner, base),
             options: options(inner.iter().cloned(), base),
         },
     };

@@ -95,8 +95,11 @@ pub enum StmtKind {
         values: Vec<BandValue>,
         options: Vec<Opt>,
     },
+    /// `limit [RECEIVER] [LEVEL] [BAND=LEVEL …] transfer=NAME [margin=…]`.
     Limit {
-        level: Quantity,
+        name: Option<Ident>,
+        level: Option<Quantity>,
+        values: Vec<BandValue>,
         options: Vec<Opt>,
     },
     Spectrum {

@@ -41,7 +41,7 @@ use crate::plan::{Coupling, Floor, Plan, Stamps};
 use crate::spreading::Geometry;
 use crate::tridiagonal;
 
-pub use score::{Scorer, ScorerError};
+pub use score::{Criterion, Scorer, ScorerError, Verdict};
 
 const ZERO: Complex64 = Complex64 { re: 0.0, im: 0.0 };
 const I: Complex64 = Complex64 { re: 0.0, im: 1.0 };
