@@ -23,8 +23,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 TVL = os.environ.get("TVL_BIN") or str(ROOT / "target" / "debug" / "tvl")
 
 LABELS = ["track", "reference", "node", "load", "transfer", "transfer_method",
-          "frequency_hz", "band_hz", "sweep_point", "design"]
-COLUMNS = ["table"] + LABELS + ["quantity", "value", "value_im", "unit"]
+          "frequency_hz", "band_hz", "sweep_point", "design", "receiver"]
+COLUMNS = ["table"] + LABELS[:-1] + ["quantity", "value", "value_im", "unit", "receiver"]
 
 
 def tvl(*args):
@@ -133,21 +133,19 @@ def solve_rows(j, quantity="displacement_m"):
         for i, f in enumerate(freqs[c["track"]]):
             for q in ("il_force_db", "il_acceleration_db"):
                 r.add("il_narrow_band", q, num(c[q][i]), "dB", frequency_hz=f, **lab)
-    kinds = {}
     for x in j.get("excitations", []):
-        kinds[x["track"]] = x["kind"]
         for i, nom in enumerate(x["nominal_hz"]):
             for q, u in [("force_db", "dB re 1 N"), ("floor_velocity_db", "dB re 1e-9 m/s"),
                          ("floor_velocity_db_re_5e8", "dB re 5e-8 m/s")]:
-                r.add("excitations", q, num(x[q][i]), u, track=x["track"], node=x["component"], load=x["kind"],
+                r.add("excitations", q, num(x[q][i]), u, track=x["track"], node=x["component"], load=x["name"],
                       band_hz=nom)
-    if "limit" in j:
-        lim = j["limit"]
-        tr = dict(transfer=lim["transfer"], transfer_method=lim["transfer_method"])
+    for lim in j.get("limits", [j["limit"]] if "limit" in j else []):
+        tr = dict(transfer=lim["transfer"], transfer_method=lim["transfer_method"], receiver=lim["receiver"])
         r.add("limit", "limit_dba", num(lim["limit_dba"]), "dB(A)", **tr)
+        r.add("limit", "safety_margin_db", num(lim["safety_margin_db"]), "dB", **tr)
         r.add("limit", "all_pass", float(lim["all_pass"]), "", **tr)
         for a in lim["tracks"]:
-            lab = dict(track=a["track"], load=kinds.get(a["track"], w), **tr)
+            lab = dict(track=a["track"], load=a["excitation"] or w, **tr)
             r.add("limit", "cost_per_m", num(a["cost_per_m"]), "per m", **lab)
             r.add("limit", "total_dba", num(a["total_dba"]), "dB(A)", **lab)
             r.add("limit", "margin_db", num(a["margin_db"]), "dB", **lab)
@@ -158,6 +156,11 @@ def solve_rows(j, quantity="displacement_m"):
                              ("transfer_db", "dB"), ("room_db", "dB re 20 uPa"), ("a_weighting_db", "dB"),
                              ("room_dba", "dB(A)")]:
                     r.add("limit_bands", q, num(a[q][i]), u, band_hz=nom, **lab)
+                if "band_margin_db" in a:
+                    m = a["band_margin_db"][i]
+                    r.add("limit_bands", "band_limit_db", num(a["room_db"][i]) + num(m), "dB re 20 uPa",
+                          band_hz=nom, **lab)
+                    r.add("limit_bands", "band_margin_db", num(m), "dB", band_hz=nom, **lab)
     for s in j["sweeps"]:
         b = s["bands"]
         for p, vals in enumerate(s["values"]):
@@ -173,9 +176,14 @@ def solve_rows(j, quantity="displacement_m"):
     return r
 
 
-def optimize_rows(j, transfer):
+def optimize_rows(j):
     r = Rows()
-    r.add("limit", "limit_dba", num(j["limit_dba"]), "dB(A)", transfer=transfer[0], transfer_method=transfer[1])
+    for rec in j["receivers"]:
+        tr = dict(transfer=rec["transfer"], transfer_method=rec["transfer_method"], receiver=rec["receiver"])
+        r.add("limit", "limit_dba", num(rec["limit_dba"]), "dB(A)", **tr)
+        r.add("limit", "safety_margin_db", num(rec["safety_margin_db"]), "dB", **tr)
+        for hz, v in rec["band_limits"]:
+            r.add("limit", "band_limit_db", num(v), "dB re 20 uPa", band_hz=hz, **tr)
     key = lambda d: (d["track"], d["index"])
     front, short = {key(d) for d in j["pareto"]}, {key(d) for d in j["shortlist"]}
     for d in j["all"]:
@@ -184,9 +192,15 @@ def optimize_rows(j, transfer):
         r.add("designs", "total_dba", num(d["total_dba"]), "dB(A)", **lab)
         r.add("designs", "margin_db", num(d["margin_db"]), "dB", **lab)
         r.add("designs", "pass", float(d["pass"]), "", **lab)
+        r.add("designs", "exceedance_db", num(d["exceedance_db"]), "dB", **lab)
         r.add("designs", "pareto", float(key(d) in front), "", **lab)
         r.add("designs", "shortlist", float(key(d) in short), "", **lab)
         r.add("designs", "cheapest", float(j["cheapest"] is not None and key(d) == key(j["cheapest"])), "", **lab)
+        for rv in d["receivers"]:
+            rl = dict(lab, receiver=rv["receiver"], load=rv["excitation"])
+            r.add("designs", "total_dba", num(rv["total_dba"]), "dB(A)", **rl)
+            r.add("designs", "margin_db", num(rv["margin_db"]), "dB", **rl)
+            r.add("designs", "pass", float(rv["pass"]), "", **rl)
     return r
 
 
@@ -316,8 +330,7 @@ def test_solve_csv_and_xlsx_equal_the_json(example, tmp):
 @pytest.mark.parametrize("example", [e for e in examples() if has_limit(e)])
 def test_optimize_csv_and_xlsx_equal_the_json(example, tmp):
     j = json.loads(tvl("optimize", example, "--format", "json", "--all"))
-    s = json.loads(tvl("solve", example, "--format", "json", "--bands"))
-    want = optimize_rows(j, (s["limit"]["transfer"], s["limit"]["transfer_method"]))
+    want = optimize_rows(j)
     name = example.replace("/", "_")
     csv = tmp / f"{name}-designs.csv"
     tvl("optimize", example, "--format", "csv", "--all", "--output", str(csv))
