@@ -42,3 +42,18 @@ def test_damping_refuses_bad_arguments():
         tvl.damping(0, cov=0.3)
     with pytest.raises(ValueError):
         tvl.damping(100, cov=0.3, damp=0)
+
+
+def test_receivers_and_excitations_as_the_command():
+    m = tvl.load("examples/receivers.tvl")
+    o = tvl.optimize(m)
+    assert o.to_json() == cli("optimize", "examples/receivers.tvl", "--format", "json", "--all").stdout
+    assert [r["receiver"] for r in o.receivers] == ["bedroom", "office"]
+    assert all(len(d["receivers"]) == 2 for d in o.designs)
+    assert {d["excitation"] for d in o.designs} <= {"freight", "passenger"}
+    r = m.solve()
+    lims = r.limits
+    assert [lim["receiver"] for lim in lims] == ["bedroom", "office"]
+    assert r.limit["receiver"] == "bedroom"
+    assert lims[1]["tracks"][0]["excitation"] in ("freight", "passenger")
+    assert len(lims[1]["tracks"][0]["under"]) == 2

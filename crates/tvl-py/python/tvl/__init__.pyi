@@ -134,6 +134,8 @@ class Result:
     @property
     def limit(self) -> Optional[Dict[str, Any]]: ...
     @property
+    def limits(self) -> List[Dict[str, Any]]: ...
+    @property
     def excitations(self) -> List[Dict[str, Any]]: ...
     @property
     def sweeps(self) -> List[Sweep]: ...
@@ -143,6 +145,7 @@ class Result:
 
 class Optimization:
     limit_dba: float
+    receivers: List[Dict[str, Any]]
     designs: List[Dict[str, Any]]
     cheapest: Optional[Dict[str, Any]]
     pareto: List[Dict[str, Any]]

@@ -17,7 +17,9 @@ class Optimization:
     """The search of ``tvl optimize``: every design of the file's ``choose``
     alternatives against its ``limit``, as ``tvl optimize --format json --all``.
     ``designs`` are dicts (track, index, choices, cost_per_m, total_dba,
-    margin_db, pass), every design in the search order; ``cheapest`` is the
+    margin_db, pass, and the governing receiver, excitation and
+    exceedance_db, and per receiver its verdict in receivers), every design
+    in the search order; ``receivers`` every receiver's limit; ``cheapest`` is the
     cheapest design that meets the limit (or None); ``shortlist`` the
     cheapest compliant designs (ten); ``pareto`` the cost–level front,
     cheapest first; ``sensitivity`` per ``choose`` how level and cost move
@@ -27,6 +29,7 @@ class Optimization:
         self._text = text
         d = _json.loads(text)
         self.limit_dba: float = d["limit_dba"]
+        self.receivers: List[dict] = d["receivers"]
         self.designs: List[dict] = d["all"]
         self.cheapest: Optional[dict] = d["cheapest"]
         self.pareto: List[dict] = d["pareto"]
@@ -46,6 +49,9 @@ class Optimization:
             "total_dba": [d["total_dba"] for d in self.designs],
             "margin_db": [d["margin_db"] for d in self.designs],
             "pass": [d["pass"] for d in self.designs],
+            "receiver": [d["receiver"] for d in self.designs],
+            "excitation": [d["excitation"] for d in self.designs],
+            "exceedance_db": [d["exceedance_db"] for d in self.designs],
         }
         try:
             import pandas as pd

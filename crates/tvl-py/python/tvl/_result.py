@@ -255,6 +255,16 @@ class Result:
         return None if lim is None else _arrays(lim)
 
     @property
+    def limits(self) -> List[dict]:
+        """Every receiver's noise-limit assessment, in the order written (the
+        ``limits`` of ``tvl solve`` JSON, or its one ``limit``; lists as
+        arrays): per track the governing ``excitation``, ``margin_db``,
+        ``pass`` and each excitation's verdict in ``under``."""
+        sec = self._sections()
+        lims = sec.get("limits") or ([sec["limit"]] if "limit" in sec else [])
+        return [_arrays(lim) for lim in lims]
+
+    @property
     def excitations(self) -> List[dict]:
         """Tracks under a ``spectrum`` or ``roughness`` (the JSON's ``excitations``)."""
         return [_arrays(x) for x in self._sections().get("excitations", [])]
