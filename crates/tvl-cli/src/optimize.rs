@@ -1288,7 +1288,7 @@ fn sensitivity(src: &Source, model: &Model, prepared: &[Prepared], r: &Rec) -> R
                     &s.hz,
                     Vec::new,
                     |out: &mut Vec<(usize, Option<f64>, f64, bool)>, picks, floor| {
-                        let mut levels = vec![0.0; floor.len().min(s.hz.len())];
+                        let mut levels = vec![0.0; s.scorers[0].bands().len()];
                         let none = Seen { level: f64::NAN, margin: f64::NAN, pass: false, excitation: LOADS };
                         let mut seen = vec![none; s.criteria.len()];
                         s.judge(floor, &mut levels, &mut seen);

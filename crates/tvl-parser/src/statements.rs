@@ -299,13 +299,14 @@ statements! {
         syntax_help: "write `transfer NAME method=empirical 20Hz=-40dB 25Hz=-39dB …` (one BAND=LEVEL per band)",
         words: &[],
     }
-    /// `limit LEVEL transfer=NAME`: the room noise limit.
+    /// `limit [RECEIVER] [LEVEL] [BAND=LEVEL …] transfer=NAME [margin=…]`: a receiver's room noise limit.
     Limit {
         keyword: "limit",
         scope: Scope::TopLevel,
-        usage: "limit LEVEL transfer=NAME",
-        summary: "a room noise limit in dB(A), e.g. `limit 32dBA transfer=NAME`",
-        doc: "the room noise limit; `tvl solve` reports pass or fail and the margin per track",
+        usage: "limit [RECEIVER] [LEVEL] [BAND=LEVEL …] transfer=NAME [margin=…dB] [file=\"PATH\"]",
+        summary: "a receiver's room noise limit in dB(A) and/or per band, e.g. `limit 32dBA transfer=NAME`",
+        doc: "the room noise limit of one receiver (one `limit` each, all to be met): dB(A), per-band unweighted \
+              levels or both, less a safety `margin`; `tvl solve` reports pass or fail and the margin per track",
         example: "limit 32dBA transfer=room",
         syntax_help: "write `limit 32dBA transfer=NAME`",
         words: &[],
@@ -314,9 +315,10 @@ statements! {
     Spectrum {
         keyword: "spectrum",
         scope: Scope::Track,
-        usage: "spectrum NAME BAND=FORCE … [file=\"PATH\"]",
+        usage: "spectrum NAME [name=…] BAND=FORCE … [file=\"PATH\"]",
         summary: "band force spectrum at a loaded component",
-        doc: "the band force at a loaded component, replacing the unit load for levels",
+        doc: "the band force at a loaded component, replacing the unit load for levels; several, each `name=…`, \
+              are each assessed and the worst governs",
         example: "spectrum pad 20Hz=1kN",
         syntax_help: "write `spectrum COMPONENT 20Hz=1.2kN 25Hz=1.1kN …` (one BAND=FORCE per band)",
         words: &[],
@@ -325,7 +327,7 @@ statements! {
     Roughness {
         keyword: "roughness",
         scope: Scope::Track,
-        usage: "roughness NAME wheel_mass=… contact=… BAND=LEVEL … [file=\"PATH\"]",
+        usage: "roughness NAME [name=…] wheel_mass=… contact=… BAND=LEVEL … [file=\"PATH\"]",
         summary: "wheel/rail roughness spectrum turned into a contact force",
         doc: "a roughness spectrum (dB re 1 µm) turned into a contact force",
         example: "roughness pad wheel_mass=600kg contact=1.4GN/m 20Hz=10dB",
