@@ -161,7 +161,7 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
         tvl_solver::solve_model(model)
     };
     let solved = solved.and_then(|s| Ok((s, sweeps::solve_all(model)?)));
-    if args.require_limit && model.limit.is_none() && model.requirements.is_empty() {
+    if args.require_limit && model.limits.is_empty() && model.requirements.is_empty() {
         eprintln!(
             "tvl: --require-limit: {} has no `limit` statement (e.g. `limit 32dBA transfer=NAME`) and no `require`",
             src.name
@@ -179,7 +179,7 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
         eprintln!("{}: warnings and --deny-warnings: nothing written", src.name);
         return 1;
     }
-    let limit = tvl_solver::levels::assess_model(model, &solution);
+    let limits = tvl_solver::levels::assess_model(model, &solution);
     let excited = tvl_solver::levels::excited_model(model, &solution);
     let requirements = match crate::requirements::of_model(model) {
         Ok(r) => r,
@@ -194,7 +194,7 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
         tree: &src.checked.tree,
         solution: &solution,
         sweeps: &sweeps,
-        limit: limit.as_ref(),
+        limits: &limits,
         excited: &excited,
         requirements: &requirements,
     };
@@ -221,26 +221,36 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
                 })
                 .collect();
             eprintln!("tvl: --require-limit: a requirement is not met: {}", broken.join("; "));
-            if limit.as_ref().is_some_and(|l| !l.all_pass()) {
-                let l = limit.as_ref().expect("checked");
-                eprintln!(
-                    "tvl: --require-limit: and a track is over the limit of {} dB(A)",
-                    number::level(l.limit_dba)
-                );
+            if limits.iter().any(|l| !l.all_pass()) {
+                eprintln!("tvl: --require-limit: and a track is over a limit");
             }
             1
         }
-        Ok(()) if args.require_limit && limit.as_ref().is_some_and(|l| !l.all_pass()) => {
-            let l = limit.as_ref().expect("checked above");
-            let failed: Vec<&str> =
-                l.tracks.iter().filter(|a| !a.pass).map(|a| solution.tracks[a.track].name.as_str()).collect();
-            eprintln!(
-                "tvl: --require-limit: over the limit of {} dB(A): {} ({} of {} tracks)",
-                number::level(l.limit_dba),
-                failed.join(", "),
-                failed.len(),
-                l.tracks.len()
-            );
+        Ok(()) if args.require_limit && limits.iter().any(|l| !l.all_pass()) => {
+            for l in limits.iter().filter(|l| !l.all_pass()) {
+                let failed: Vec<&str> =
+                    l.tracks.iter().filter(|a| !a.pass).map(|a| solution.tracks[a.track].name.as_str()).collect();
+                let what = match l.limit_dba {
+                    Some(x) => format!("the limit of {} dB(A)", number::level(x)),
+                    None => "the per-band limit".to_string(),
+                };
+                let whom = if limits.len() > 1 || l.receiver != l.transfer {
+                    format!(" at receiver {}", l.receiver)
+                } else {
+                    String::new()
+                };
+                let margin = if l.safety_margin_db != 0.0 {
+                    format!(" with a margin of {} dB", number::level(l.safety_margin_db))
+                } else {
+                    String::new()
+                };
+                eprintln!(
+                    "tvl: --require-limit: over {what}{whom}{margin}: {} ({} of {} tracks)",
+                    failed.join(", "),
+                    failed.len(),
+                    l.tracks.len()
+                );
+            }
             1
         }
         Ok(()) => 0,
@@ -297,7 +307,7 @@ pub fn json(
     solution: &tvl_solver::ModelSolution,
     sweeps: &[tvl_solver::SweepSolution],
 ) -> String {
-    let limit = tvl_solver::levels::assess_model(model, solution);
+    let limits = tvl_solver::levels::assess_model(model, solution);
     let excited = tvl_solver::levels::excited_model(model, solution);
     // The JSON does not read the syntax tree (only the table and CSV name a
     // sweep's units as written).
@@ -311,7 +321,7 @@ pub fn json(
         tree: &tree,
         solution,
         sweeps,
-        limit: limit.as_ref(),
+        limits: &limits,
         excited: &excited,
         requirements: &requirements,
     };

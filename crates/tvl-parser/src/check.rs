@@ -362,13 +362,23 @@ fn lower(tree: &SyntaxTree, registry: &Registry, cx: &mut Cx) -> Option<ir::Mode
 
     let comparisons = lower_comparisons(&compares, &names, &tracks, ok, cx);
     ok = ok && compared_sweeps_fit(&sweeps, &comparisons, &tracks, cx);
-    let (transfers, limit) =
+    let (transfers, limits) =
         excitations::lower_levels(&level_stmts, &tree.broken_transfers, ok.then_some(&tracks[..]), cx);
     let excitations = excitations::lower_excitations(&track_blocks, registry, ok.then_some(&tracks[..]), cx);
     let costs = choices::lower_costs(&track_blocks, ok.then_some(&tracks[..]), cx);
     let choices = choices::lower_choices(&track_blocks, registry, ok.then_some(&tracks[..]), cx);
     let requirements = requirements::lower_requirements(&track_blocks, ok.then_some(&tracks[..]), cx);
-    ok.then_some(ir::Model { tracks, comparisons, sweeps, transfers, limit, excitations, costs, choices, requirements })
+    ok.then_some(ir::Model {
+        tracks,
+        comparisons,
+        sweeps,
+        transfers,
+        limits,
+        excitations,
+        costs,
+        choices,
+        requirements,
+    })
 }
 
 /// The `compare T… against R` statements: each names defined tracks, not

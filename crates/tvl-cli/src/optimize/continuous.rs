@@ -40,8 +40,8 @@ use rayon::prelude::*;
 use tvl_parser::ir::{ChoiceRange, Model};
 
 use super::{
-    indices, prepare, shared_search, shared_work, text_search, Failure, Keep, Mode, Prepared, Rec, Sink, CHECK_SECONDS,
-    SEARCH_SPEED_PER_CORE,
+    indices, prepare, shared_search, shared_work, text_search, Failure, Keep, Mode, Prepared, Rec, Seen, Sink,
+    CHECK_SECONDS, NOT_SEEN, SEARCH_SPEED_PER_CORE,
 };
 use super::{Sensitivity, SensitivityValue};
 use crate::files::Source;
@@ -118,13 +118,18 @@ pub struct Cont {
     pub values: Vec<Vec<f64>>,
 }
 
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 struct Eval {
     cost: Option<f64>,
+    /// The governing receiver's level, dB(A).
     level: f64,
     pass: bool,
-    /// As [`Rec`] has it (NaN unless a requirement needs it).
+    /// As [`Rec`] has them: the governing exceedance, and the resonance (NaN
+    /// unless a requirement needs it).
+    exceed: f64,
     resonance: f64,
+    /// Every receiver's verdict (file order).
+    seen: std::sync::Arc<[Seen]>,
 }
 
 /// A trial: the discrete value indices (per position; a range's entry is
@@ -238,7 +243,8 @@ impl Trials<'_> {
             Mode::Shared(s) => shared_search(self.src, &m, &p, s, want, u64::MAX, bands, 0, &noop)?,
             Mode::Texts => text_search(self.src, &m, &p, want, u64::MAX, 0, &noop)?,
         };
-        let all = sink.all.unwrap_or_default();
+        let receivers = m.limits.len();
+        let all = sink.all.clone().unwrap_or_default();
         let mut out = Vec::with_capacity(all.len());
         for r in all {
             let idx = indices(&p, r.index);
@@ -250,7 +256,12 @@ impl Trials<'_> {
                     None => orig[j] = keep[j][idx[j]],
                 }
             }
-            out.push((key(&orig, &at), Eval { cost: r.cost, level: r.level, pass: r.pass, resonance: r.resonance }));
+            let seen: std::sync::Arc<[Seen]> =
+                if r.seen == NOT_SEEN { Vec::new().into() } else { sink.seen[r.seen..r.seen + receivers].into() };
+            out.push((
+                key(&orig, &at),
+                Eval { cost: r.cost, level: r.level, pass: r.pass, exceed: r.exceed, resonance: r.resonance, seen },
+            ));
         }
         Ok(out)
     }
@@ -326,14 +337,15 @@ impl Trials<'_> {
     }
 
     fn get(&self, idx: &[usize], xs: &[f64]) -> Eval {
-        self.done[&key(idx, xs)]
+        self.done[&key(idx, xs)].clone()
     }
 }
 
-/// Cost to the cent, then level: `Less` when `a` ranks before `b`.
+/// Cost to the cent, then the governing exceedance (for one receiver: the
+/// level), as the discrete search ranks: `Less` when `a` ranks before `b`.
 fn better(a: &Eval, b: &Eval) -> bool {
     let cost = |e: &Eval| e.cost.unwrap_or(f64::INFINITY);
-    crate::cost::cmp(cost(a), cost(b)).then(a.level.total_cmp(&b.level)).is_lt()
+    crate::cost::cmp(cost(a), cost(b)).then(a.exceed.total_cmp(&b.exceed)).is_lt()
 }
 
 /// Whether `v` never rises or never falls (to `eps`).
@@ -466,7 +478,7 @@ pub(super) fn search(
                     let e = trials.get(&s.idx, &t);
                     if !e.pass
                         && crate::cost::cmp(e.cost.unwrap_or(f64::INFINITY), here.cost.unwrap_or(f64::INFINITY)).is_lt()
-                        && cheapest.is_none_or(|(_, ce)| better(&e, &ce))
+                        && cheapest.as_ref().is_none_or(|(_, ce)| better(&e, ce))
                     {
                         cheapest = Some((x, e));
                     }
@@ -558,6 +570,7 @@ pub(super) fn search(
     for (k, e) in &points {
         let index = index_of(&k.0, &k.1);
         compliant += u64::from(e.pass);
+        sink.cur = e.seen.to_vec();
         sink.offer(Rec {
             track: ti,
             order: order + index,
@@ -565,6 +578,8 @@ pub(super) fn search(
             cost: e.cost,
             level: e.level,
             pass: e.pass,
+            exceed: e.exceed,
+            seen: NOT_SEEN,
             resonance: e.resonance,
         });
     }
@@ -576,8 +591,9 @@ pub(super) fn search(
             continue;
         };
         let bits: Vec<u64> = b.iter().map(|x| x.to_bits()).collect();
-        let e = done[&(s.idx.clone(), bits.clone())];
+        let e = done[&(s.idx.clone(), bits.clone())].clone();
         let index = index_of(&s.idx, &bits);
+        answers.cur = e.seen.to_vec();
         answers.offer(Rec {
             track: ti,
             order: order + index,
@@ -585,12 +601,23 @@ pub(super) fn search(
             cost: e.cost,
             level: e.level,
             pass: e.pass,
+            exceed: e.exceed,
+            seen: NOT_SEEN,
             resonance: e.resonance,
         });
     }
     let best = answers.shortlist.first().copied();
-    let mut shortlist = answers.shortlist;
+    let mut shortlist = answers.shortlist.clone();
     shortlist.truncate(keep.top);
+    // The answers' verdicts move into this sink's store.
+    let receivers = model.limits.len();
+    for r in &mut shortlist {
+        if r.seen != NOT_SEEN {
+            sink.cur = answers.seen[r.seen..r.seen + receivers].to_vec();
+            r.seen = NOT_SEEN;
+            sink.stash(r);
+        }
+    }
     sink.shortlist = shortlist;
     sink.compliant = compliant;
     let answer = best.map(|r| {
@@ -661,6 +688,7 @@ pub(super) fn search(
         mode: Mode::Texts,
         texts: Some(texts),
         cont: Some(Box::new(c)),
+        excitations: model.excitations.iter().filter(|e| e.track == ti).map(|e| e.name.clone()).collect(),
     };
     Ok((prepared, sink, report))
 }

@@ -250,7 +250,9 @@ pub(super) fn line(kind: LineKind, p: Pair<Rule>, base: usize) -> Line {
             }
         }
         Statement::Limit => StmtKind::Limit {
-            level: quantity(find(Rule::quantity).expect("grammar"), base),
+            name: idents.first().cloned(),
+            level: find(Rule::quantity).map(|q| quantity(q, base)),
+            values: band_values(&inner, base),
             options: options(inner.iter().cloned(), base),
         },
     };
