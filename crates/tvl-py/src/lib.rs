@@ -50,6 +50,11 @@ const STYLE: Style = Style { color: false, unicode: true, width: 100 };
 struct Loaded {
     allowed: Vec<PathBuf>,
     origin: Origin,
+    /// The layer stiffnesses of the model's family: the file as loaded and
+    /// every model `with_values` derives from it share one cache, so that a
+    /// variant's solve recomputes only the layers it changed (the results
+    /// are the same with or without it, see `tvl_solver::StampCache`).
+    cache: Arc<tvl_solver::StampCache>,
 }
 
 /// Where a checked model comes from.
@@ -72,7 +77,7 @@ impl Loaded {
             Origin::Text(s) => s,
             Origin::Revalued { base, text, src, .. } => src.get_or_init(|| {
                 let b = base.src();
-                check_loaded(b.name.clone(), text.as_bytes(), b.dir.clone(), self.allowed.clone()).into_source()
+                check_loaded(b.name.clone(), text.as_bytes(), b.dir.clone(), self.allowed.clone(), None).into_source()
             }),
         }
     }
@@ -152,6 +157,7 @@ impl Loaded {
         let text = edit::with_values(&src.text, &src.checked.tree, &src.checked.registry, &numbers).ok()?;
         Some(Loaded {
             allowed: base.allowed.clone(),
+            cache: base.cache.clone(),
             origin: Origin::Revalued { base, values: merged, model, text, src: OnceLock::new() },
         })
     }
@@ -179,10 +185,17 @@ fn registry() -> &'static Registry {
 /// alone (about a millisecond): starting threads would cost more than it.
 const SMALL_WORK: f64 = 2.0e5;
 
-fn check_loaded(name: String, bytes: &[u8], dir: PathBuf, allowed: Vec<PathBuf>) -> Loaded {
+/// `family`: the cache of the model this one is derived from (a new one when `None`).
+fn check_loaded(
+    name: String,
+    bytes: &[u8],
+    dir: PathBuf,
+    allowed: Vec<PathBuf>,
+    family: Option<Arc<tvl_solver::StampCache>>,
+) -> Loaded {
     let (text, checked) =
         tvl_parser::check_bytes_with(bytes, registry(), Plugins::Skip { reason: NO_PLUGINS }, Some(&dir), &allowed);
-    Loaded { origin: Origin::Text(Source { name, text, checked, dir }), allowed }
+    Loaded { origin: Origin::Text(Source { name, text, checked, dir }), allowed, cache: family.unwrap_or_default() }
 }
 
 /// Check `text`, named `name` in diagnostics, whose `file="…"` data is read
@@ -193,7 +206,7 @@ fn check_text(text: &str, name: &str, dir: Option<PathBuf>, allow_paths: Vec<Pat
     let allowed = canonical_folders(&allow_paths)?;
     let dir = dir.filter(|d| !d.as_os_str().is_empty()).unwrap_or_else(|| PathBuf::from("."));
     let name = render::escape_controls(name).into_owned();
-    Ok(Checked { inner: Arc::new(check_loaded(name, text.as_bytes(), dir, allowed)) })
+    Ok(Checked { inner: Arc::new(check_loaded(name, text.as_bytes(), dir, allowed, None)) })
 }
 
 /// Read and check a file as `tvl check` does (at most 12 MB, a regular file).
@@ -210,7 +223,7 @@ fn check_file(py: Python<'_>, path: PathBuf, allow_paths: Vec<PathBuf>) -> PyRes
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => Path::new(".").to_path_buf(),
     };
-    Ok(Checked { inner: Arc::new(check_loaded(name, &bytes, dir, allowed)) })
+    Ok(Checked { inner: Arc::new(check_loaded(name, &bytes, dir, allowed, None)) })
 }
 
 /// `ReadFailed(kind, message, diagnostic)`: the message and the `tvl::io`
@@ -385,7 +398,8 @@ impl Checked {
         let s = self.inner.src();
         let text =
             edit::with_values(&s.text, &s.checked.tree, &s.checked.registry, &v).map_err(PyValueError::new_err)?;
-        let loaded = check_loaded(s.name.clone(), text.as_bytes(), s.dir.clone(), self.inner.allowed.clone());
+        let family = Some(self.inner.cache.clone());
+        let loaded = check_loaded(s.name.clone(), text.as_bytes(), s.dir.clone(), self.inner.allowed.clone(), family);
         Ok(Checked { inner: Arc::new(loaded) })
     }
     /// Whether this model was made by `revalue` (for the tests of both paths).
@@ -400,6 +414,7 @@ impl Checked {
         Checked {
             inner: Arc::new(Loaded {
                 allowed: self.inner.allowed.clone(),
+                cache: self.inner.cache.clone(),
                 origin: Origin::Text(Source {
                     name: s.name.clone(),
                     text: s.text.clone(),
@@ -445,7 +460,7 @@ impl Checked {
             let sol = if full {
                 tvl_solver::solve_model_with(model, options)
             } else {
-                tvl_solver::solve_model_bands(model, options)
+                tvl_solver::solve_model_bands_in(model, options, Some(&loaded.cache))
             }?;
             let sweeps = if model.sweeps.is_empty() { Vec::new() } else { tvl_cli::sweeps::solve_all(model)? };
             Ok::<_, tvl_solver::SolveError>((sol, sweeps))

@@ -17,6 +17,7 @@
 //! discrete, Euler–Bernoulli or Timoshenko) and the EN 15461 decay rate.
 
 pub mod bands;
+pub mod cache;
 pub mod cone;
 pub mod element;
 pub mod error;
@@ -36,6 +37,7 @@ pub mod tridiagonal;
 pub use num_complex::Complex64;
 
 pub use bands::{BandLayout, FORCE_REFERENCE, VELOCITY_REFERENCE};
+pub use cache::StampCache;
 pub use element::{DynamicStiffness, Element, ElementError, ExternalElement, FrequencyFunction, Rod};
 pub use error::SolveError;
 pub use plan::{Assembled, Coupling, Floor, FloorSpec, FrequencyResult, PlacedElement, Plan, Stamps, Work};
@@ -45,6 +47,6 @@ pub use solution::{
     NodeSolution, SolveOptions, TrackBands, TrackSolution,
 };
 pub use spreading::Geometry;
-pub use streaming::solve_model_bands;
+pub use streaming::{solve_model_bands, solve_model_bands_in};
 pub use study::{solve_sweep, SweepComparison, SweepSolution};
 pub use sweep::{instruction_set, Block, SweepWork, LANES};

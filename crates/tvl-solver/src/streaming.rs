@@ -11,6 +11,7 @@ use std::f64::consts::TAU;
 use tvl_ir::{Bands, Model, Track};
 
 use crate::bands::{level_db, BandCells, BandLayout, FORCE_REFERENCE, VELOCITY_REFERENCE};
+use crate::cache::{BandKey, BandWeights, StampCache};
 use crate::error::SolveError;
 use crate::plan::Plan;
 use crate::solution::{
@@ -46,9 +47,62 @@ fn layout_of(track: &Track, numbers: &[i32]) -> Result<Vec<BandCells>, SolveErro
     Ok(cells)
 }
 
-fn band_sums(track: &Track, plan: &Plan, numbers: &[i32], threads: usize) -> Result<Sums, SolveError> {
+/// The weights of every point of `track`'s grid in the bands `numbers`, and
+/// the layout of its own bands, for a family's solves ([`BandWeights`]).
+fn band_weights(track: &Track, numbers: &[i32]) -> Result<BandWeights, SolveError> {
     let len = track.grid.len();
     let cells = layout_of(track, numbers)?;
+    let hz: Vec<f64> = (0..len).map(|i| track.grid.frequency(i)).collect();
+    let f = |i: usize| hz[i];
+    let mut offsets = Vec::with_capacity(len + 1);
+    let mut entries = Vec::new();
+    let mut k = 0;
+    for i in 0..len {
+        offsets.push(entries.len() as u32);
+        while k < cells.len() && cells[k].points.end <= i {
+            k += 1;
+        }
+        let mut j = k;
+        while j < cells.len() && cells[j].points.start <= i {
+            if cells[j].points.contains(&i) {
+                entries.push((j as u32, cells[j].weight(f, len, i)));
+            }
+            j += 1;
+        }
+    }
+    offsets.push(entries.len() as u32);
+    let layout = own_layout(track)?;
+    Ok(BandWeights { hz, offsets, entries, layout })
+}
+
+/// The lean layout of the track's own bands.
+fn own_layout(t: &Track) -> Result<BandLayout, SolveError> {
+    BandLayout::lean(&t.bands, |i| t.grid.frequency(i), t.grid.len(), true).map_err(|band| SolveError::EmptyBand {
+        track: t.name.clone(),
+        band,
+        nominal_hz: Bands::nominal(band),
+        source: t.source,
+    })
+}
+
+/// Σ wᵢ|F|², Σ wᵢ|v|², Σ wᵢ|a|² of the bands `numbers` over the track's grid.
+/// With `weights` (a family's, for a grid of at most
+/// [`StampCache::MAX_POINTS`]) the points' weights are read from there and
+/// the layers' stiffnesses from `cache`; without, they are computed as the
+/// points come (memory independent of the grid). Both add the same terms in
+/// the same order.
+fn band_sums(
+    track: &Track,
+    plan: &Plan,
+    numbers: &[i32],
+    threads: usize,
+    cache: Option<(&StampCache, &BandWeights)>,
+) -> Result<Sums, SolveError> {
+    let len = track.grid.len();
+    let cells = match cache {
+        Some(_) => Vec::new(),
+        None => layout_of(track, numbers)?,
+    };
     let d_omega =
         if len > 1 { TAU * (track.grid.frequency(len - 1) - track.grid.frequency(0)) / (len - 1) as f64 } else { 0.0 };
     // Contiguous parts of whole chunks, one per thread.
@@ -57,10 +111,33 @@ fn band_sums(track: &Track, plan: &Plan, numbers: &[i32], threads: usize) -> Res
     let part = |c0: usize, c1: usize| -> Result<Sums, SolveError> {
         let mut sums = vec![[0.0; 3]; numbers.len()];
         let mut work = plan.sweep_work();
-        let mut hz = Vec::with_capacity(CHUNK);
+        let mut hz = Vec::new();
         for c in c0..c1 {
             let start = c * CHUNK;
             let end = (start + CHUNK).min(len);
+            if let Some((cache, w)) = cache {
+                let hz_ref = &w.hz[start..end];
+                let lookup = cache.prepare(plan, hz_ref, d_omega, &mut work);
+                let swept = plan.sweep_with_step::<false>(hz_ref, d_omega, &mut work, |b| {
+                    for l in 0..b.len {
+                        let i = start + b.first + l;
+                        let (e0, e1) = (w.offsets[i] as usize, w.offsets[i + 1] as usize);
+                        if e0 == e1 {
+                            continue;
+                        }
+                        let x = b.floor(l);
+                        for &(j, w) in &w.entries[e0..e1] {
+                            let s = &mut sums[j as usize];
+                            s[0] += w * x.force.norm_sqr();
+                            s[1] += w * x.velocity.norm_sqr();
+                            s[2] += w * x.acceleration.norm_sqr();
+                        }
+                    }
+                });
+                cache.keep(plan, lookup, hz_ref.len(), &mut work);
+                swept?;
+                continue;
+            }
             hz.clear();
             hz.extend((start..end).map(|i| track.grid.frequency(i)));
             // A point's neighbours from the chunk when they are in it.
@@ -123,6 +200,16 @@ fn band_sums(track: &Track, plan: &Plan, numbers: &[i32], threads: usize) -> Res
 /// any spectrum: `frequency_hz`, the floor spectra, node displacements and the
 /// narrow-band IL are left empty.
 pub fn solve_model_bands(model: &Model, options: SolveOptions) -> Result<ModelSolution, SolveError> {
+    solve_model_bands_in(model, options, None)
+}
+
+/// As [`solve_model_bands`], reading and keeping layer stiffnesses in
+/// `cache` (the same results, bit for bit; see [`StampCache`]).
+pub fn solve_model_bands_in(
+    model: &Model,
+    options: SolveOptions,
+    cache: Option<&StampCache>,
+) -> Result<ModelSolution, SolveError> {
     if model.tracks.iter().any(|t| crate::rail_track::of(t).is_some()) {
         // A rail track is solved frequency by frequency through its parts:
         // the floor-only solve, its spectra then dropped as here.
@@ -157,7 +244,14 @@ pub fn solve_model_bands(model: &Model, options: SolveOptions) -> Result<ModelSo
         let numbers: Vec<i32> = numbers.iter().copied().collect();
         // One plan for the sums and the nodes' geometry.
         let plan = Plan::new(t)?;
-        let sums = band_sums(t, &plan, &numbers, threads)?;
+        // A family's solves of a small grid share its band weights and layers.
+        let family = match cache.filter(|_| t.grid.len() <= StampCache::MAX_POINTS) {
+            Some(c) => {
+                Some((c, c.band_weights(BandKey::new(&t.grid, &numbers, t.bands), || band_weights(t, &numbers))?))
+            }
+            None => None,
+        };
+        let sums = band_sums(t, &plan, &numbers, threads, family.as_ref().map(|(c, w)| (*c, &**w)))?;
         let values: Vec<[f64; 3]> = sums.iter().map(|s| [s[0].sqrt(), s[1].sqrt(), s[2].sqrt()]).collect();
         let own: Vec<i32> = t.bands.numbers().collect();
         let pick = |q: usize| -> Vec<f64> {
@@ -165,9 +259,10 @@ pub fn solve_model_bands(model: &Model, options: SolveOptions) -> Result<ModelSo
         };
         let (force, velocity, acceleration) = (pick(0), pick(1), pick(2));
         let geometry = plan.geometry();
-        let layout = BandLayout::lean(&t.bands, |i| t.grid.frequency(i), t.grid.len(), true).map_err(|band| {
-            SolveError::EmptyBand { track: t.name.clone(), band, nominal_hz: Bands::nominal(band), source: t.source }
-        })?;
+        let layout = match &family {
+            Some((_, w)) => w.layout.clone(),
+            None => own_layout(t)?,
+        };
         tracks.push(TrackSolution {
             name: t.name.clone(),
             source: t.source,

@@ -20,6 +20,7 @@ use num_complex::Complex64;
 
 use lanes::{in_mode, lanes, mask, Cx, Fused, Mode, Plain, Re};
 
+use crate::cache::StampCache;
 use crate::element::{mat_kernel, phasor, x_cot_csc_phasor, x_cot_csc_series_kernel, Element, ROD_SERIES_BELOW};
 use crate::error::SolveError;
 use crate::plan::{Coupling, Floor, FrequencyResult, Plan};
@@ -120,6 +121,51 @@ pub struct SweepWork {
     isa: Isa,
     /// Blocks redone frequency by frequency on the scalar path.
     fallbacks: usize,
+    /// Per layer group: its stiffnesses per area read from, or recorded
+    /// for, a [`crate::cache::StampCache`] (see [`LayerSlot`]).
+    pub(crate) slots: Vec<LayerSlot>,
+    /// The index of the block being solved in the swept slice.
+    block: usize,
+    /// No block of this sweep has fallen back to the scalar path so far: the
+    /// phasor chain is the one a clean sweep of the slice has, so recorded
+    /// values of this block are the values it would compute.
+    clean: bool,
+    /// A block index made to fall back (tests of the fallback's effects).
+    fail_block: usize,
+}
+
+/// A layer group's per-area stiffnesses p = E*/h·x cot x and
+/// q = −E*/h·x csc x, and its phasor base e^{−iω_b a}, for every block of
+/// one swept slice, as the block computes them.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct LayerValues {
+    pub(crate) base: Vec<Complex64>,
+    pub(crate) p: Vec<Cx>,
+    pub(crate) q: Vec<Cx>,
+}
+
+impl LayerValues {
+    pub(crate) fn with_blocks(blocks: usize) -> LayerValues {
+        LayerValues { base: Vec::with_capacity(blocks), p: Vec::with_capacity(blocks), q: Vec::with_capacity(blocks) }
+    }
+
+    /// Bytes held.
+    pub(crate) fn bytes(&self) -> usize {
+        self.base.len() * std::mem::size_of::<Complex64>() + (self.p.len() + self.q.len()) * std::mem::size_of::<Cx>()
+    }
+}
+
+/// How a block gets one layer group's stiffnesses.
+#[derive(Debug, Clone, Default)]
+pub(crate) enum LayerSlot {
+    /// Computed, not kept.
+    #[default]
+    Compute,
+    /// Computed and kept (block by block, in order).
+    Record(LayerValues),
+    /// Read from a recording of the same slice, rod, step and instruction
+    /// set while the sweep is clean; computed otherwise.
+    Read(std::sync::Arc<LayerValues>),
 }
 
 /// One solved block of consecutive frequencies of a sweep.
@@ -173,6 +219,28 @@ impl SweepWork {
         self.fallbacks
     }
 
+    /// The instruction set as a number (a key of [`crate::cache::StampCache`]).
+    pub(crate) fn isa_code(&self) -> u8 {
+        match self.isa {
+            Isa::Baseline => 0,
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2 => 1,
+        }
+    }
+
+    /// Whether the last sweep ran without a block falling back to the scalar path.
+    pub(crate) fn clean(&self) -> bool {
+        self.clean
+    }
+
+    /// Makes block `block` of every later sweep fall back to the scalar path
+    /// as an anomaly would (after computing it), for tests of what a
+    /// fallback does to the blocks after it.
+    #[doc(hidden)]
+    pub fn fail_at_block(&mut self, block: usize) {
+        self.fail_block = block;
+    }
+
     /// Runs the blocks in the baseline instruction set whatever the CPU has
     /// (for tests and comparisons).
     pub fn use_baseline(&mut self) {
@@ -208,6 +276,10 @@ impl Plan {
             scratch: vec![Complex64::new(0.0, 0.0); n],
             isa: Isa::detect(),
             fallbacks: 0,
+            slots: Vec::new(),
+            block: 0,
+            clean: true,
+            fail_block: usize::MAX,
         }
     }
 
@@ -243,6 +315,28 @@ impl Plan {
         });
         work.scratch = scratch;
         r
+    }
+
+    /// As [`Plan::sweep_floor`], reading the layers' stiffnesses from `cache`
+    /// where it holds them and keeping those it does not (the same results
+    /// bit for bit; see [`StampCache`]).
+    pub fn sweep_floor_in(
+        &self,
+        frequencies_hz: &[f64],
+        work: &mut SweepWork,
+        cache: &StampCache,
+        mut sink: impl FnMut(usize, Floor),
+    ) -> Result<(), SolveError> {
+        let hz = frequencies_hz;
+        let d_omega = if hz.len() > 1 { TAU * (hz[hz.len() - 1] - hz[0]) / (hz.len() - 1) as f64 } else { 0.0 };
+        let lookup = cache.prepare(self, hz, d_omega, work);
+        let swept = self.sweep_with_step::<false>(hz, d_omega, work, |b| {
+            for l in 0..b.len {
+                sink(b.first + l, b.floor(l));
+            }
+        });
+        cache.keep(self, lookup, hz.len(), work);
+        swept
     }
 
     /// Only the floor quantities at every frequency: `sink(index, floor)`. Skips
@@ -302,7 +396,9 @@ impl Plan {
             work.step_omega = d_omega;
         }
         work.base_age = usize::MAX;
+        work.clean = true;
         for (b, chunk) in hz.chunks(LANES).enumerate() {
+            work.block = b;
             let len = chunk.len();
             for l in 0..LANES {
                 work.hz[l] = chunk[l.min(len - 1)];
@@ -326,6 +422,7 @@ impl Plan {
             if !self.block::<FULL>(work, phasors) {
                 work.fallbacks += 1;
                 work.base_age = usize::MAX;
+                work.clean = false;
                 self.block_scalar::<FULL>(work, len)?;
             }
             sink(&Block { first: b * LANES, len, work, full: FULL });
@@ -341,13 +438,15 @@ impl Plan {
     /// last bits, not bit for bit).
     #[inline]
     fn block<const FULL: bool>(&self, work: &mut SweepWork, phasors: Phasors) -> bool {
-        match work.isa {
+        let ok = match work.isa {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `work.isa` is private and set only from `Isa::detect`, which
             // gives `Isa::Avx2` only on a CPU with both AVX2 and FMA.
             Isa::Avx2 => unsafe { self.block_avx2::<FULL>(work, phasors) },
             Isa::Baseline => self.block_baseline::<FULL>(work, phasors),
-        }
+        };
+        // Computed, then discarded as an anomaly would be (tests).
+        ok && work.block != work.fail_block
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -367,7 +466,8 @@ impl Plan {
         let omega = work.omega;
         let w2 = lanes(|l| omega[l] * omega[l]);
         let n = self.len();
-        let SweepWork { diag, off, inv_d, du, du2, x, swapped, steps, base, jump, .. } = work;
+        let SweepWork { diag, off, inv_d, du, du2, x, swapped, steps, base, jump, slots, block, clean, .. } = work;
+        let (block, clean) = (*block, *clean);
         let (diag, off, steps) = (in_mode::<Plain, M>(diag), in_mode::<Plain, M>(off), in_mode::<Plain, M>(steps));
         let (inv_d, du, du2, x) =
             (in_mode::<Plain, M>(inv_d), in_mode::<Plain, M>(du), in_mode::<Plain, M>(du2), in_mode::<Plain, M>(x));
@@ -381,7 +481,23 @@ impl Plan {
             *o = Cx::splat(*o0);
         }
         // Layers: one x·cot x, x·csc x per layer and lane, scaled per slice.
-        for (((g, step), base), jump) in self.layers.iter().zip(steps.iter()).zip(base.iter_mut()).zip(jump.iter()) {
+        for (gi, (((g, step), base), jump)) in
+            self.layers.iter().zip(steps.iter()).zip(base.iter_mut()).zip(jump.iter()).enumerate()
+        {
+            if let Some(LayerSlot::Read(v)) = slots.get(gi) {
+                if clean && block < v.p.len() {
+                    // The values a clean sweep of this slice computed here.
+                    *base = v.base[block];
+                    let (p, q) = (v.p[block].to::<M>(), v.q[block].to::<M>());
+                    for (o, a) in off[g.top..].iter_mut().zip(&g.slice_area) {
+                        *o = q * *a;
+                    }
+                    for (d, a) in diag[g.top..].iter_mut().zip(&g.node_area) {
+                        *d = *d + p * *a;
+                    }
+                    continue;
+                }
+            }
             let a = g.rod.slowness;
             let xs: Cx<M> = Cx::new(lanes(|l| omega[l] * a.re), lanes(|l| omega[l] * a.im));
             let z = match phasors {
@@ -412,6 +528,11 @@ impl Plan {
             };
             let p = xcot.mul_c(g.rod.e_over_h);
             let q = -xcsc.mul_c(g.rod.e_over_h);
+            if let Some(LayerSlot::Record(v)) = slots.get_mut(gi) {
+                v.base.push(*base);
+                v.p.push(p.to());
+                v.q.push(q.to());
+            }
             for (o, a) in off[g.top..].iter_mut().zip(&g.slice_area) {
                 *o = q * *a;
             }

@@ -1,0 +1,255 @@
+//! The layer stiffnesses of a family of models, kept between solves.
+//!
+//! Models that differ in a few parameters (the variants a user's own sweep
+//! or optimiser makes from one file) share most of their layers. A layer's
+//! per-area stiffnesses p = E*/h·x cot x and q = −E*/h·x csc x at every
+//! frequency of a grid — a complex phasor and a division per frequency, the
+//! most expensive part of assembling a block — depend only on its rod (E*/h
+//! and h/C*), the grid and the instruction set of the block, not on its area
+//! or on the rest of the chain. A [`StampCache`] keeps them per rod and grid
+//! as a sweep computed them, so that a variant's solve recomputes only the
+//! layers whose values changed and reads the others.
+//!
+//! The values read are the ones the block would compute, bit for bit: they
+//! were recorded by a sweep of the same frequencies with the same step and
+//! instruction set, and they are read only while the sweep has the phasor
+//! chain of a clean sweep (no block fallen back to the scalar path so far;
+//! after a fallback the chain is reseeded, so the rest of that sweep
+//! computes its own). A sweep that fell back records nothing. The results of
+//! a solve are therefore the same with and without a cache, whatever was
+//! solved before; only the time differs.
+//!
+//! Memory is bounded: slices of more than [`StampCache::MAX_POINTS`]
+//! frequencies are not kept, and the cache is emptied when what it holds
+//! would pass [`StampCache::MAX_BYTES`].
+
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
+
+use tvl_ir::{Bands, Grid};
+
+use crate::bands::BandLayout;
+use crate::plan::Plan;
+
+/// The most band layouts held (each is looked up by a scan).
+const MAX_LAYOUTS: usize = 64;
+use crate::sweep::{LayerSlot, LayerValues, SweepWork};
+
+/// Per-frequency layer stiffnesses shared by the solves of a family of
+/// models (see the module's documentation). Cheap to create; share one
+/// behind an `Arc` among the models derived from one file. Thread safe.
+#[derive(Debug, Default)]
+pub struct StampCache {
+    inner: Mutex<Inner>,
+    /// Layer groups handed to sweeps to read.
+    reads: AtomicUsize,
+}
+
+#[derive(Debug, Default)]
+struct Inner {
+    /// The swept slices seen, as the bits of their frequencies.
+    grids: Vec<Vec<u64>>,
+    values: HashMap<Key, Arc<LayerValues>>,
+    /// Band layouts and weights by grid and bands.
+    bands: Vec<(BandKey, Arc<BandWeights>)>,
+    bytes: usize,
+}
+
+/// What a track's band weights depend on: its grid (the bits of its
+/// numbers), the bands summed and the track's own bands.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct BandKey {
+    grid: [u64; 5],
+    numbers: Vec<i32>,
+    own: (i32, i32),
+}
+
+impl BandKey {
+    pub(crate) fn new(grid: &Grid, numbers: &[i32], own: Bands) -> BandKey {
+        let grid = match *grid {
+            Grid::Step { start, stop, step } => [0, start.to_bits(), stop.to_bits(), step.to_bits(), 0],
+            Grid::Points { start, stop, n, log } => [1, start.to_bits(), stop.to_bits(), n as u64, log as u64],
+        };
+        BandKey { grid, numbers: numbers.to_vec(), own: (own.first, own.last) }
+    }
+}
+
+/// A track's grid and bands laid out once for a family's solves: the
+/// frequencies, the cells of every band summed, and per grid point the
+/// bands its cell reaches into with its weight in each, in band order (the
+/// weights and the order of the streaming path's cursor, so its sums are
+/// the same to the bit); and the layout of the track's own bands.
+#[derive(Debug)]
+pub(crate) struct BandWeights {
+    pub(crate) hz: Vec<f64>,
+    /// Point i's entries are `entries[offsets[i]..offsets[i + 1]]`.
+    pub(crate) offsets: Vec<u32>,
+    /// (band index in the summed numbers, weight).
+    pub(crate) entries: Vec<(u32, f64)>,
+    pub(crate) layout: BandLayout,
+}
+
+impl BandWeights {
+    fn bytes(&self) -> usize {
+        self.hz.len() * 8 + self.offsets.len() * 4 + self.entries.len() * 16 + self.layout.cells.len() * 64
+    }
+}
+
+/// What a layer group's values depend on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+struct Key {
+    /// Index into `Inner::grids`.
+    grid: usize,
+    /// The bits of the grid's angular step (the phasor tables).
+    d_omega: u64,
+    /// The block's instruction set (`SweepWork::isa_code`).
+    isa: u8,
+    /// The bits of the rod's E*/h and h/C*.
+    rod: [u64; 4],
+}
+
+/// Where a sweep's values go once it has run: the grid and step they were
+/// looked up for.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Lookup {
+    grid: usize,
+    d_omega: u64,
+    isa: u8,
+}
+
+impl StampCache {
+    /// Slices of more frequencies than this are solved without the cache
+    /// (a 10^6-point grid would hold megabytes per layer for one solve).
+    pub const MAX_POINTS: usize = 16_384;
+    /// The most the cache holds; it is emptied when a recording would pass it.
+    pub const MAX_BYTES: usize = 32 << 20;
+
+    pub fn new() -> StampCache {
+        StampCache::default()
+    }
+
+    /// Bytes of stiffness values held.
+    pub fn bytes(&self) -> usize {
+        self.lock().bytes
+    }
+
+    /// How many times a sweep was handed a layer group's values to read.
+    pub fn reads(&self) -> usize {
+        self.reads.load(Ordering::Relaxed)
+    }
+
+    /// Layer groups whose values are held.
+    pub fn len(&self) -> usize {
+        self.lock().values.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Empties the cache.
+    pub fn clear(&self) {
+        *self.lock() = Inner::default();
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, Inner> {
+        // A panic while holding the lock leaves whole entries only (each is
+        // inserted complete): the data stays usable.
+        self.inner.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// The band weights of `key`, made by `make` when not held.
+    pub(crate) fn band_weights<E>(
+        &self,
+        key: BandKey,
+        make: impl FnOnce() -> Result<BandWeights, E>,
+    ) -> Result<Arc<BandWeights>, E> {
+        if let Some((_, w)) = self.lock().bands.iter().find(|(k, _)| *k == key) {
+            return Ok(w.clone());
+        }
+        let w = Arc::new(make()?);
+        let mut inner = self.lock();
+        let bytes = w.bytes();
+        if inner.bytes + bytes > Self::MAX_BYTES || inner.bands.len() >= MAX_LAYOUTS {
+            *inner = Inner::default();
+        }
+        if !inner.bands.iter().any(|(k, _)| *k == key) {
+            inner.bytes += bytes;
+            inner.bands.push((key, w.clone()));
+        }
+        Ok(w)
+    }
+
+    fn rod_key(plan: &Plan, group: usize) -> [u64; 4] {
+        let r = &plan.layers[group].rod;
+        [r.e_over_h.re.to_bits(), r.e_over_h.im.to_bits(), r.slowness.re.to_bits(), r.slowness.im.to_bits()]
+    }
+
+    /// Sets `work`'s layer slots for a sweep of `plan` over `hz` with step
+    /// `d_omega`: each group's held values to read, or a recording to make.
+    /// `None` (and no slots) for a slice too long to keep.
+    pub(crate) fn prepare(&self, plan: &Plan, hz: &[f64], d_omega: f64, work: &mut SweepWork) -> Option<Lookup> {
+        work.slots.clear();
+        if hz.is_empty() || hz.len() > Self::MAX_POINTS || plan.layers.is_empty() {
+            return None;
+        }
+        let mut inner = self.lock();
+        let grid = match inner
+            .grids
+            .iter()
+            .position(|g| g.len() == hz.len() && g.iter().zip(hz).all(|(a, b)| *a == b.to_bits()))
+        {
+            Some(g) => g,
+            None => {
+                inner.grids.push(hz.iter().map(|f| f.to_bits()).collect());
+                inner.bytes += hz.len() * 8;
+                inner.grids.len() - 1
+            }
+        };
+        let lookup = Lookup { grid, d_omega: d_omega.to_bits(), isa: work.isa_code() };
+        let blocks = hz.len().div_ceil(crate::LANES);
+        for g in 0..plan.layers.len() {
+            let key = Key { grid, d_omega: lookup.d_omega, isa: lookup.isa, rod: Self::rod_key(plan, g) };
+            work.slots.push(match inner.values.get(&key) {
+                Some(v) => {
+                    self.reads.fetch_add(1, Ordering::Relaxed);
+                    LayerSlot::Read(v.clone())
+                }
+                None => LayerSlot::Record(LayerValues::with_blocks(blocks)),
+            });
+        }
+        Some(lookup)
+    }
+
+    /// Keeps the recordings of a sweep that `prepare` set up, when it ran
+    /// clean to the end, and clears `work`'s slots.
+    pub(crate) fn keep(&self, plan: &Plan, lookup: Option<Lookup>, hz_len: usize, work: &mut SweepWork) {
+        let slots = std::mem::take(&mut work.slots);
+        let Some(lookup) = lookup else { return };
+        if !work.clean() {
+            return;
+        }
+        let blocks = hz_len.div_ceil(crate::LANES);
+        let mut inner = self.lock();
+        for (g, slot) in slots.into_iter().enumerate() {
+            let LayerSlot::Record(v) = slot else { continue };
+            if v.p.len() != blocks {
+                continue;
+            }
+            let key = Key { grid: lookup.grid, d_omega: lookup.d_omega, isa: lookup.isa, rod: Self::rod_key(plan, g) };
+            if inner.values.contains_key(&key) {
+                continue;
+            }
+            let bytes = v.bytes();
+            if inner.bytes + bytes > Self::MAX_BYTES {
+                // Emptied, grids too: the key's grid index would dangle, so
+                // this recording is dropped with the rest.
+                *inner = Inner::default();
+                return;
+            }
+            inner.bytes += bytes;
+            inner.values.insert(key, Arc::new(v));
+        }
+    }
+}
