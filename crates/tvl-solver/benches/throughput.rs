@@ -105,5 +105,42 @@ fn sweep(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, table2, chains, sweep);
+criterion_group!(benches, table2, chains, sweep, variants);
 criterion_main!(benches);
+
+/// The peer's model (bench/table2-alt3.tvl, 491 points) with the mat's bed
+/// modulus set to `s`, N/m³.
+fn alt3_with(base: &Model, s: f64) -> Model {
+    use tvl_solver::kinds::{mat::Mat, spring::Stiffness};
+    let mut m = base.clone();
+    let t = &mut m.tracks[0];
+    let c = t.components.iter_mut().find(|c| c.name == "mat").expect("a mat");
+    let mut mat = *c.kind.get::<Mat>().expect("a mat");
+    mat.stiffness = Stiffness::PerArea(s);
+    c.kind = tvl_parser::ir::ComponentKind::new(mat);
+    m
+}
+
+/// The band values of 1000 variants of the mat's bed modulus (what a Python
+/// loop over `with_values` solves): each solved fresh, and each through the
+/// family's `StampCache`, which holds the unchanged layers' stiffnesses and
+/// the grid's band weights (the same results, bit for bit).
+fn variants(c: &mut Criterion) {
+    use tvl_solver::{solve_model_bands, solve_model_bands_in, StampCache};
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../bench/table2-alt3.tvl");
+    let base = load(&std::fs::read_to_string(path).expect("the peer model"));
+    let models: Vec<Model> = (0..1000).map(|i| alt3_with(&base, 5e6 * 20f64.powf(i as f64 / 999.0))).collect();
+    let mut g = c.benchmark_group("variant_bands_1000");
+    g.sample_size(20);
+    g.throughput(Throughput::Elements(elements(&base.tracks[0]) * base.tracks[0].grid.len() as u64 * 1000));
+    let one = SolveOptions::threads(1);
+    let level = |s: tvl_solver::ModelSolution| s.tracks[0].bands.floor_velocity_db[0];
+    g.bench_function("fresh", |b| {
+        b.iter(|| models.iter().map(|m| level(solve_model_bands(m, one).unwrap())).sum::<f64>())
+    });
+    let cache = StampCache::new();
+    g.bench_function("family", |b| {
+        b.iter(|| models.iter().map(|m| level(solve_model_bands_in(m, one, Some(&cache)).unwrap())).sum::<f64>())
+    });
+    g.finish();
+}

@@ -10,6 +10,15 @@
 //! as a sweep computed them, so that a variant's solve recomputes only the
 //! layers whose values changed and reads the others.
 //!
+//! It also keeps, for floor-only sweeps (the band values), the forward
+//! elimination's state entering each row of every block: the state entering
+//! row k depends only on rows 0 … k of the system, so a variant that changed
+//! a component low in the chain starts its elimination at the first row it
+//! changed (row definitions — every term the block adds into a row, in its
+//! order — are compared exactly; a chain with plugin elements is not
+//! matched). At most four such recordings are held per grid; the first
+//! solves of a family make them.
+//!
 //! The values read are the ones the block would compute, bit for bit: they
 //! were recorded by a sweep of the same frequencies with the same step and
 //! instruction set, and they are read only while the sweep has the phasor
@@ -30,11 +39,11 @@ use std::sync::{Arc, Mutex};
 use tvl_ir::{Bands, Grid};
 
 use crate::bands::BandLayout;
-use crate::plan::Plan;
+use crate::plan::{Coupling, Plan};
 
 /// The most band layouts held (each is looked up by a scan).
 const MAX_LAYOUTS: usize = 64;
-use crate::sweep::{LayerSlot, LayerValues, SweepWork};
+use crate::sweep::{LayerSlot, LayerValues, Prefix, PrefixStates, SweepWork};
 
 /// Per-frequency layer stiffnesses shared by the solves of a family of
 /// models (see the module's documentation). Cheap to create; share one
@@ -53,6 +62,8 @@ struct Inner {
     values: HashMap<Key, Arc<LayerValues>>,
     /// Band layouts and weights by grid and bands.
     bands: Vec<(BandKey, Arc<BandWeights>)>,
+    /// Recorded elimination states.
+    prefixes: Vec<PrefixEntry>,
     bytes: usize,
 }
 
@@ -116,6 +127,82 @@ pub(crate) struct Lookup {
     grid: usize,
     d_omega: u64,
     isa: u8,
+}
+
+/// The elimination states of one floor-only sweep ([`PrefixStates`]) and what
+/// they depend on: the slice, step and instruction set, the chain's
+/// negligible load, its number of unknowns m and every row's definition.
+#[derive(Debug)]
+struct PrefixEntry {
+    key: (usize, u64, u8, u64),
+    m: usize,
+    rows: Vec<Vec<u64>>,
+    states: Arc<PrefixStates>,
+}
+
+/// Recorded elimination states held per slice at most.
+const MAX_PREFIXES: usize = 4;
+
+/// The unknowns of the plan's elimination (the rigid floor's node is not one).
+fn unknowns(plan: &Plan) -> usize {
+    match plan.coupling {
+        Coupling::Rigid => plan.len() - 1,
+        Coupling::Dashpot | Coupling::Cone { .. } => plan.len(),
+    }
+}
+
+/// Everything that goes into row j of the assembled system — the diagonal
+/// entry j, the off-diagonal entry j (rows j and j + 1) and the load j — in
+/// the order the block applies it: the frequency-independent and mass
+/// terms, each layer group's slices (rod, areas), each mat (kᵢ, mass), and
+/// the floor's terms. Two chains whose rows 0 … k have equal definitions
+/// assemble those rows to the same numbers at every frequency, and so carry
+/// the same state into row k. `None` for a chain with function elements
+/// (plugins): their values are not known here.
+fn row_definitions(plan: &Plan) -> Option<Vec<Vec<u64>>> {
+    if !plan.functions.is_empty() {
+        return None;
+    }
+    let n = plan.len();
+    let c = |z: num_complex::Complex64| [z.re.to_bits(), z.im.to_bits()];
+    let mut rows: Vec<Vec<u64>> = (0..n)
+        .map(|j| {
+            let mut r = Vec::with_capacity(16);
+            r.extend(c(plan.diag0[j]));
+            r.push(plan.diag2[j].to_bits());
+            r.extend(c(plan.loads[j]));
+            r.extend(plan.off0.get(j).map_or([u64::MAX; 2], |&o| c(o)));
+            r
+        })
+        .collect();
+    for g in &plan.layers {
+        let rod = [g.rod.e_over_h.re, g.rod.e_over_h.im, g.rod.slowness.re, g.rod.slowness.im].map(f64::to_bits);
+        for (i, a) in g.node_area.iter().enumerate() {
+            let r = &mut rows[g.top + i];
+            r.push(1);
+            r.extend(rod);
+            r.push(a.to_bits());
+            r.push(g.slice_area.get(i).map_or(u64::MAX, |s| s.to_bits()));
+        }
+    }
+    for m in &plan.mats {
+        for (j, tag) in [(m.top, 2), (m.top + 1, 3)] {
+            let r = &mut rows[j];
+            r.push(tag);
+            r.extend(c(m.ki));
+            r.push(m.mass.to_bits());
+        }
+    }
+    let last = &mut rows[n - 1];
+    match plan.coupling {
+        Coupling::Rigid => last.push(10),
+        Coupling::Dashpot => last.extend([11, plan.rock_impedance.to_bits()]),
+        Coupling::Cone { nu } => last.extend([12, nu.to_bits(), plan.rock_impedance.to_bits()]),
+    }
+    if let Some(cone) = plan.cone {
+        last.extend([cone.stiffness.to_bits(), cone.added_mass.to_bits(), cone.damping.to_bits()]);
+    }
+    Some(rows)
 }
 
 impl StampCache {
@@ -191,7 +278,8 @@ impl StampCache {
     /// `None` (and no slots) for a slice too long to keep.
     pub(crate) fn prepare(&self, plan: &Plan, hz: &[f64], d_omega: f64, work: &mut SweepWork) -> Option<Lookup> {
         work.slots.clear();
-        if hz.is_empty() || hz.len() > Self::MAX_POINTS || plan.layers.is_empty() {
+        work.prefix = Prefix::None;
+        if hz.is_empty() || hz.len() > Self::MAX_POINTS {
             return None;
         }
         let mut inner = self.lock();
@@ -209,6 +297,30 @@ impl StampCache {
         };
         let lookup = Lookup { grid, d_omega: d_omega.to_bits(), isa: work.isa_code() };
         let blocks = hz.len().div_ceil(crate::LANES);
+        // The recorded elimination whose first rows are this chain's, longest first.
+        let m = unknowns(plan);
+        if let Some(rows) = row_definitions(plan).filter(|_| m >= 3) {
+            let key = (grid, lookup.d_omega, lookup.isa, plan.negligible_load.to_bits());
+            let mut best: Option<(usize, &Arc<PrefixStates>)> = None;
+            let mut held = 0;
+            for e in inner.prefixes.iter().filter(|e| e.key == key) {
+                held += 1;
+                let same = e.rows.iter().zip(&rows).take_while(|(a, b)| a == b).count();
+                // Rows 0 … k equal, and k + 1 < m for both.
+                let row = same.saturating_sub(1).min(e.m - 2).min(m - 2);
+                if row >= 1 && best.is_none_or(|(r, _)| row > r) {
+                    best = Some((row, &e.states));
+                }
+            }
+            work.prefix = match best {
+                Some((row, states)) => {
+                    self.reads.fetch_add(1, Ordering::Relaxed);
+                    Prefix::Read { states: states.clone(), row }
+                }
+                None if held < MAX_PREFIXES => Prefix::Record(PrefixStates { states: Vec::with_capacity(blocks) }),
+                None => Prefix::None,
+            };
+        }
         for g in 0..plan.layers.len() {
             let key = Key { grid, d_omega: lookup.d_omega, isa: lookup.isa, rod: Self::rod_key(plan, g) };
             work.slots.push(match inner.values.get(&key) {
@@ -226,12 +338,27 @@ impl StampCache {
     /// clean to the end, and clears `work`'s slots.
     pub(crate) fn keep(&self, plan: &Plan, lookup: Option<Lookup>, hz_len: usize, work: &mut SweepWork) {
         let slots = std::mem::take(&mut work.slots);
+        let prefix = std::mem::take(&mut work.prefix);
         let Some(lookup) = lookup else { return };
         if !work.clean() {
             return;
         }
         let blocks = hz_len.div_ceil(crate::LANES);
         let mut inner = self.lock();
+        if let Prefix::Record(states) = prefix {
+            let m = unknowns(plan);
+            let whole = states.states.len() == blocks && states.states.iter().all(|s| s.len() == m - 2);
+            if let Some(rows) = row_definitions(plan).filter(|_| whole && m >= 3) {
+                let bytes = states.bytes() + rows.iter().map(|r| r.len() * 8).sum::<usize>();
+                if inner.bytes + bytes > Self::MAX_BYTES {
+                    *inner = Inner::default();
+                    return;
+                }
+                inner.bytes += bytes;
+                let key = (lookup.grid, lookup.d_omega, lookup.isa, plan.negligible_load.to_bits());
+                inner.prefixes.push(PrefixEntry { key, m, rows, states: Arc::new(states) });
+            }
+        }
         for (g, slot) in slots.into_iter().enumerate() {
             let LayerSlot::Record(v) = slot else { continue };
             if v.p.len() != blocks {

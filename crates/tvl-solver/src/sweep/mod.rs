@@ -132,6 +132,38 @@ pub struct SweepWork {
     clean: bool,
     /// A block index made to fall back (tests of the fallback's effects).
     fail_block: usize,
+    /// The elimination's state entering a row, read from or recorded for a
+    /// [`crate::cache::StampCache`] (floor-only sweeps; see [`Prefix`]).
+    pub(crate) prefix: Prefix,
+}
+
+/// The forward elimination's carried state (pivot candidate, its
+/// super-diagonal, its load) entering rows 1 … m − 2 of every block of one
+/// swept slice, as a clean floor-only sweep computed them: `states[b][k − 1]`
+/// enters row k of block b. The state entering row k depends only on rows
+/// 0 … k of the system (and on m only through k + 1 < m), so a chain whose
+/// first rows are those of the recorded one starts its elimination there.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct PrefixStates {
+    pub(crate) states: Vec<Vec<[Cx; 3]>>,
+}
+
+impl PrefixStates {
+    pub(crate) fn bytes(&self) -> usize {
+        self.states.iter().map(|s| s.len() * std::mem::size_of::<[Cx; 3]>()).sum()
+    }
+}
+
+/// How a floor-only sweep uses recorded elimination states.
+#[derive(Debug, Clone, Default)]
+pub(crate) enum Prefix {
+    #[default]
+    None,
+    /// Record every block's states (rows 1 … m − 2).
+    Record(PrefixStates),
+    /// Start every clean block's elimination at row `row` (≥ 1) from its
+    /// recorded state.
+    Read { states: std::sync::Arc<PrefixStates>, row: usize },
 }
 
 /// A layer group's per-area stiffnesses p = E*/h·x cot x and
@@ -280,6 +312,7 @@ impl Plan {
             block: 0,
             clean: true,
             fail_block: usize::MAX,
+            prefix: Prefix::None,
         }
     }
 
@@ -466,7 +499,8 @@ impl Plan {
         let omega = work.omega;
         let w2 = lanes(|l| omega[l] * omega[l]);
         let n = self.len();
-        let SweepWork { diag, off, inv_d, du, du2, x, swapped, steps, base, jump, slots, block, clean, .. } = work;
+        let SweepWork { diag, off, inv_d, du, du2, x, swapped, steps, base, jump, slots, block, clean, prefix, .. } =
+            work;
         let (block, clean) = (*block, *clean);
         let (diag, off, steps) = (in_mode::<Plain, M>(diag), in_mode::<Plain, M>(off), in_mode::<Plain, M>(steps));
         let (inv_d, du, du2, x) =
@@ -582,7 +616,29 @@ impl Plan {
             let mut cd = diag[0];
             let mut cu = if m > 1 { off[0] } else { Cx::ZERO };
             let mut cb = Cx::splat(self.loads[0]);
-            for k in 0..m - 1 {
+            let mut first = 0;
+            let mut record = None;
+            if !FULL {
+                match prefix {
+                    Prefix::Read { states, row } if clean && *row + 1 < m => {
+                        if let Some(s) = states.states.get(block).and_then(|s| s.get(*row - 1)) {
+                            [cd, cu, cb] = [s[0].to(), s[1].to(), s[2].to()];
+                            first = *row;
+                        }
+                    }
+                    Prefix::Record(r) => {
+                        r.states.push(Vec::with_capacity(m.saturating_sub(2)));
+                        record = r.states.last_mut();
+                    }
+                    _ => {}
+                }
+            }
+            for k in first..m - 1 {
+                if let Some(r) = record.as_deref_mut() {
+                    if k >= 1 {
+                        r.push([cd.to(), cu.to(), cb.to()]);
+                    }
+                }
                 if k % FLUSH_EVERY == FLUSH_EVERY - 1 {
                     // Down a long damped chain the carried load decays without
                     // bound; below `negligible_load` it is set to zero before it
