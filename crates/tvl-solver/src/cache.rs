@@ -16,8 +16,11 @@
 //! a component low in the chain starts its elimination at the first row it
 //! changed (row definitions — every term the block adds into a row, in its
 //! order — are compared exactly; a chain with plugin elements is not
-//! matched). At most four such recordings are held per grid; the first
-//! solves of a family make them.
+//! matched). At most four such recordings are held per grid.
+//!
+//! A family's first solve of a grid only notes it (and is solved as without
+//! a cache); the second records, the later ones read. A model solved once
+//! therefore costs what it costs without a cache and leaves nothing behind.
 //!
 //! The values read are the ones the block would compute, bit for bit: they
 //! were recorded by a sweep of the same frequencies with the same step and
@@ -61,7 +64,7 @@ struct Inner {
     grids: Vec<Vec<u64>>,
     values: HashMap<Key, Arc<LayerValues>>,
     /// Band layouts and weights by grid and bands.
-    bands: Vec<(BandKey, Arc<BandWeights>)>,
+    bands: Vec<(BandKey, Option<Arc<BandWeights>>)>,
     /// Recorded elimination states.
     prefixes: Vec<PrefixEntry>,
     bytes: usize,
@@ -246,26 +249,48 @@ impl StampCache {
         self.inner.lock().unwrap_or_else(|e| e.into_inner())
     }
 
-    /// The band weights of `key`, made by `make` when not held.
+    /// The band weights of `key`, made by `make` when not held — from the
+    /// second solve of a grid on: the first only notes the grid and gets
+    /// `None` (solve without the cache), so that a model solved once (a
+    /// family of one) costs no more than without a cache and holds nothing.
     pub(crate) fn band_weights<E>(
         &self,
         key: BandKey,
         make: impl FnOnce() -> Result<BandWeights, E>,
-    ) -> Result<Arc<BandWeights>, E> {
-        if let Some((_, w)) = self.lock().bands.iter().find(|(k, _)| *k == key) {
-            return Ok(w.clone());
+    ) -> Result<Option<Arc<BandWeights>>, E> {
+        {
+            let mut inner = self.lock();
+            match inner.bands.iter().find(|(k, _)| *k == key) {
+                Some((_, Some(w))) => return Ok(Some(w.clone())),
+                Some((_, None)) => {}
+                None => {
+                    if inner.bands.len() >= MAX_LAYOUTS {
+                        *inner = Inner::default();
+                    }
+                    inner.bands.push((key, None));
+                    return Ok(None);
+                }
+            }
         }
         let w = Arc::new(make()?);
         let mut inner = self.lock();
         let bytes = w.bytes();
-        if inner.bytes + bytes > Self::MAX_BYTES || inner.bands.len() >= MAX_LAYOUTS {
+        if inner.bytes + bytes > Self::MAX_BYTES {
             *inner = Inner::default();
         }
-        if !inner.bands.iter().any(|(k, _)| *k == key) {
-            inner.bytes += bytes;
-            inner.bands.push((key, w.clone()));
+        let Inner { bands, bytes: held, .. } = &mut *inner;
+        match bands.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, slot @ None)) => {
+                *held += bytes;
+                *slot = Some(w.clone());
+            }
+            Some((_, Some(_))) => {}
+            None => {
+                *held += bytes;
+                bands.push((key, Some(w.clone())));
+            }
         }
-        Ok(w)
+        Ok(Some(w))
     }
 
     fn rod_key(plan: &Plan, group: usize) -> [u64; 4] {

@@ -247,7 +247,7 @@ pub fn solve_model_bands_in(
         // A family's solves of a small grid share its band weights and layers.
         let family = match cache.filter(|_| t.grid.len() <= StampCache::MAX_POINTS) {
             Some(c) => {
-                Some((c, c.band_weights(BandKey::new(&t.grid, &numbers, t.bands), || band_weights(t, &numbers))?))
+                c.band_weights(BandKey::new(&t.grid, &numbers, t.bands), || band_weights(t, &numbers))?.map(|w| (c, w))
             }
             None => None,
         };

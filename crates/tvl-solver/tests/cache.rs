@@ -78,8 +78,10 @@ proptest! {
         let cache = StampCache::new();
         let base = model(build(&parts, floor, cone, &grid));
         let fresh_base = solve_model_bands(&base, options);
-        let cached_base = solve_model_bands_in(&base, options, Some(&cache));
-        prop_assert_eq!(&cached_base, &fresh_base);
+        // The first solve of a grid notes it, the second records.
+        prop_assert_eq!(&solve_model_bands_in(&base, options, Some(&cache)), &fresh_base);
+        prop_assert!(cache.is_empty(), "a family solved once holds nothing");
+        prop_assert_eq!(&solve_model_bands_in(&base, options, Some(&cache)), &fresh_base);
         let layers = parts.iter().filter(|p| p.get::<tvl_solver::kinds::layer::Layer>().is_some()).count();
         if fresh_base.is_ok() && layers > 0 {
             prop_assert!(!cache.is_empty(), "the base's layers are kept");

@@ -170,7 +170,7 @@ class Model:
         by the checker's own rules, without parsing the text again (a few
         microseconds): the model, text, warnings and errors are the same.
         """
-        if not isinstance(values, Mapping):
+        if type(values) is not dict and not isinstance(values, Mapping):
             raise TypeError("with_values() takes a dict {'TRACK.COMPONENT.PARAM': value}")
         return Model._from_checked(self._checked.with_values(list(values.items())))
 
