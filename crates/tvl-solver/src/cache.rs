@@ -16,7 +16,10 @@
 //! a component low in the chain starts its elimination at the first row it
 //! changed (row definitions — every term the block adds into a row, in its
 //! order — are compared exactly; a chain with plugin elements is not
-//! matched). At most four such recordings are held per grid.
+//! matched). The state is kept at one row: a family's chain is noted, and
+//! the next chain that shares its first rows records the state entering the
+//! last row they share (where the family's variants start to differ); at
+//! most eight chains are noted or recorded per grid.
 //!
 //! A family's first solve of a grid only notes it (and is solved as without
 //! a cache); the second records, the later ones read. A model solved once
@@ -135,16 +138,18 @@ pub(crate) struct Lookup {
 /// The elimination states of one floor-only sweep ([`PrefixStates`]) and what
 /// they depend on: the slice, step and instruction set, the chain's
 /// negligible load, its number of unknowns m and every row's definition.
+/// A chain's row definitions noted (`states: None`) or recorded with its
+/// states at one row.
 #[derive(Debug)]
 struct PrefixEntry {
     key: (usize, u64, u8, u64),
     m: usize,
     rows: Vec<Vec<u64>>,
-    states: Arc<PrefixStates>,
+    states: Option<Arc<PrefixStates>>,
 }
 
-/// Recorded elimination states held per slice at most.
-const MAX_PREFIXES: usize = 4;
+/// Noted and recorded chains held per slice at most.
+const MAX_PREFIXES: usize = 8;
 
 /// The unknowns of the plan's elimination (the rigid floor's node is not one).
 fn unknowns(plan: &Plan) -> usize {
@@ -326,24 +331,38 @@ impl StampCache {
         let m = unknowns(plan);
         if let Some(rows) = row_definitions(plan).filter(|_| m >= 3) {
             let key = (grid, lookup.d_omega, lookup.isa, plan.negligible_load.to_bits());
-            let mut best: Option<(usize, &Arc<PrefixStates>)> = None;
+            // Read: the recording of the latest row this chain shares.
+            // Record: at the last row shared with a chain noted before (the
+            // row a family's variants start to differ at).
+            let (mut read, mut record): (Option<&Arc<PrefixStates>>, usize) = (None, 0);
             let mut held = 0;
             for e in inner.prefixes.iter().filter(|e| e.key == key) {
                 held += 1;
                 let same = e.rows.iter().zip(&rows).take_while(|(a, b)| a == b).count();
-                // Rows 0 … k equal, and k + 1 < m for both.
-                let row = same.saturating_sub(1).min(e.m - 2).min(m - 2);
-                if row >= 1 && best.is_none_or(|(r, _)| row > r) {
-                    best = Some((row, &e.states));
+                match &e.states {
+                    // Rows 0 … row equal, and row + 1 < m here too.
+                    Some(p) if same > p.row && p.row + 1 < m => {
+                        if read.is_none_or(|r| p.row > r.row) {
+                            read = Some(p);
+                        }
+                    }
+                    Some(_) => {}
+                    None => record = record.max(same.saturating_sub(1).min(e.m - 2).min(m - 2)),
                 }
             }
-            work.prefix = match best {
-                Some((row, states)) => {
+            work.prefix = match read {
+                Some(p) => {
                     self.reads.fetch_add(1, Ordering::Relaxed);
-                    Prefix::Read { states: states.clone(), row }
+                    Prefix::Read(p.clone())
                 }
-                None if held < MAX_PREFIXES => Prefix::Record(PrefixStates { states: Vec::with_capacity(blocks) }),
-                None => Prefix::None,
+                None if record >= 1 => Prefix::Record(PrefixStates { row: record, states: Vec::with_capacity(blocks) }),
+                None => {
+                    if held < MAX_PREFIXES {
+                        inner.bytes += rows.iter().map(|r| r.len() * 8).sum::<usize>();
+                        inner.prefixes.push(PrefixEntry { key, m, rows, states: None });
+                    }
+                    Prefix::None
+                }
             };
         }
         for g in 0..plan.layers.len() {
@@ -372,8 +391,8 @@ impl StampCache {
         let mut inner = self.lock();
         if let Prefix::Record(states) = prefix {
             let m = unknowns(plan);
-            let whole = states.states.len() == blocks && states.states.iter().all(|s| s.len() == m - 2);
-            if let Some(rows) = row_definitions(plan).filter(|_| whole && m >= 3) {
+            let held = inner.prefixes.iter().filter(|e| e.key.0 == lookup.grid).count();
+            if let Some(rows) = row_definitions(plan).filter(|_| states.states.len() == blocks && held < MAX_PREFIXES) {
                 let bytes = states.bytes() + rows.iter().map(|r| r.len() * 8).sum::<usize>();
                 if inner.bytes + bytes > Self::MAX_BYTES {
                     *inner = Inner::default();
@@ -381,7 +400,7 @@ impl StampCache {
                 }
                 inner.bytes += bytes;
                 let key = (lookup.grid, lookup.d_omega, lookup.isa, plan.negligible_load.to_bits());
-                inner.prefixes.push(PrefixEntry { key, m, rows, states: Arc::new(states) });
+                inner.prefixes.push(PrefixEntry { key, m, rows, states: Some(Arc::new(states)) });
             }
         }
         for (g, slot) in slots.into_iter().enumerate() {

@@ -69,6 +69,7 @@ proptest! {
         parts in prop::collection::vec(part(), 1..7),
         changed in any::<prop::sample::Index>(),
         new in part(),
+        others in prop::collection::vec((any::<prop::sample::Index>(), part()), 3),
         floor in 0u8..3,
         cone in any::<bool>(),
         grid in grid(),
@@ -100,6 +101,13 @@ proptest! {
         }
         // And the base again, read from the cache now.
         prop_assert_eq!(&solve_model_bands_in(&base, options, Some(&cache)), &fresh_base);
+        // Variants that differ from the recorded ones at other rows.
+        for (i, kind) in &others {
+            let mut p = parts.clone();
+            p[i.index(parts.len())] = kind.clone();
+            let v = model(build(&p, floor, cone, &grid));
+            prop_assert_eq!(&solve_model_bands_in(&v, options, Some(&cache)), &solve_model_bands(&v, options));
+        }
         prop_assert!(cache.bytes() <= StampCache::MAX_BYTES);
     }
 }

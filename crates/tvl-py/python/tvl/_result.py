@@ -157,7 +157,8 @@ class TrackResult:
         """``number``, ``nominal_hz``, ``floor_velocity_db`` (re 1e-9 m/s),
         ``floor_velocity_db_re_5e8``, ``floor_force_db`` (re 1 N) and the RMS
         values ``floor_velocity_rms``, ``floor_force_rms``, ``floor_acceleration_rms``."""
-        return dict(self._result._sol.track_bands(self._i))
+        # A new dict on every call, made by the extension.
+        return self._result._sol.track_bands(self._i)
 
     def __repr__(self) -> str:
         return f"<tvl.TrackResult {self.name!r}: {len(self.node_names)} nodes, {len(self.frequencies)} frequencies>"

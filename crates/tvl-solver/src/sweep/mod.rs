@@ -138,19 +138,20 @@ pub struct SweepWork {
 }
 
 /// The forward elimination's carried state (pivot candidate, its
-/// super-diagonal, its load) entering rows 1 … m − 2 of every block of one
-/// swept slice, as a clean floor-only sweep computed them: `states[b][k − 1]`
-/// enters row k of block b. The state entering row k depends only on rows
-/// 0 … k of the system (and on m only through k + 1 < m), so a chain whose
-/// first rows are those of the recorded one starts its elimination there.
+/// super-diagonal, its load) entering row `row` of every block of one swept
+/// slice, as a clean floor-only sweep computed it: `states[b]` for block b.
+/// The state entering row k depends only on rows 0 … k of the system (and
+/// on m only through k + 1 < m), so a chain whose rows 0 … `row` are those
+/// of the recorded one starts its elimination there.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct PrefixStates {
-    pub(crate) states: Vec<Vec<[Cx; 3]>>,
+    pub(crate) row: usize,
+    pub(crate) states: Vec<[Cx; 3]>,
 }
 
 impl PrefixStates {
     pub(crate) fn bytes(&self) -> usize {
-        self.states.iter().map(|s| s.len() * std::mem::size_of::<[Cx; 3]>()).sum()
+        self.states.len() * std::mem::size_of::<[Cx; 3]>()
     }
 }
 
@@ -159,11 +160,11 @@ impl PrefixStates {
 pub(crate) enum Prefix {
     #[default]
     None,
-    /// Record every block's states (rows 1 … m − 2).
+    /// Record every block's state entering row `PrefixStates::row` (≥ 1).
     Record(PrefixStates),
-    /// Start every clean block's elimination at row `row` (≥ 1) from its
+    /// Start every clean block's elimination at the recorded row from its
     /// recorded state.
-    Read { states: std::sync::Arc<PrefixStates>, row: usize },
+    Read(std::sync::Arc<PrefixStates>),
 }
 
 /// A layer group's per-area stiffnesses p = E*/h·x cot x and
@@ -620,23 +621,20 @@ impl Plan {
             let mut record = None;
             if !FULL {
                 match prefix {
-                    Prefix::Read { states, row } if clean && *row + 1 < m => {
-                        if let Some(s) = states.states.get(block).and_then(|s| s.get(*row - 1)) {
+                    Prefix::Read(p) if clean && p.row + 1 < m => {
+                        if let Some(s) = p.states.get(block) {
                             [cd, cu, cb] = [s[0].to(), s[1].to(), s[2].to()];
-                            first = *row;
+                            first = p.row;
                         }
                     }
-                    Prefix::Record(r) => {
-                        r.states.push(Vec::with_capacity(m.saturating_sub(2)));
-                        record = r.states.last_mut();
-                    }
+                    Prefix::Record(r) if r.row + 1 < m => record = Some(r),
                     _ => {}
                 }
             }
             for k in first..m - 1 {
                 if let Some(r) = record.as_deref_mut() {
-                    if k >= 1 {
-                        r.push([cd.to(), cu.to(), cb.to()]);
+                    if k == r.row {
+                        r.states.push([cd.to(), cu.to(), cb.to()]);
                     }
                 }
                 if k % FLUSH_EVERY == FLUSH_EVERY - 1 {
