@@ -78,9 +78,13 @@ class TrackResult:
     of the solution (the displacement ones without a copy)."""
 
     # Read from the solution when first asked for: a loop over variants that
-    # reads one band table builds nothing else.
+    # reads one band table builds nothing else. It holds the solution, not
+    # the Result (which holds it): without a reference cycle a Result and
+    # its solution are freed as soon as they are dropped, not by a later
+    # pass of the garbage collector.
     def __init__(self, result: "Result", index: int, name: str) -> None:
-        self._result = result
+        self._sol = result._sol
+        self._quantity = result.quantity
         self._i = index
         self.name = name
         self._node_names: Optional[List[str]] = None
@@ -90,12 +94,12 @@ class TrackResult:
     def node_names(self) -> List[str]:
         """The node names, top to the rock."""
         if self._node_names is None:
-            self._node_names = self._result._sol.node_names(self._i)
+            self._node_names = self._sol.node_names(self._i)
         return self._node_names
 
     def _geo(self) -> List[Tuple[Optional[float], Optional[float]]]:
         if self._geometry is None:
-            self._geometry = self._result._sol.node_geometry(self._i)
+            self._geometry = self._sol.node_geometry(self._i)
         return self._geometry
 
     @property
@@ -111,30 +115,30 @@ class TrackResult:
     @property
     def footprint_area(self) -> float:
         """The footprint area on the rock A_t, m²."""
-        return self._result._sol.footprint_area(self._i)
+        return self._sol.footprint_area(self._i)
 
     @property
     def applied_load(self) -> float:
         """The track's applied load, N: the magnitude of the resultant of its
         load phasors (what the insertion losses divide the responses by)."""
-        return self._result._sol.applied_load(self._i)
+        return self._sol.applied_load(self._i)
 
     @property
     def frequencies(self) -> np.ndarray:
         """The frequency grid, Hz (empty for ``spectra=False``)."""
-        return self._result._sol.frequencies(self._i)
+        return self._sol.frequencies(self._i)
 
     def node(self, name: str, quantity: Optional[str] = None) -> np.ndarray:
         """The complex response of node ``name``: displacement (m), velocity
         (m/s) or acceleration (m/s²); default: the result's quantity."""
-        q = quantity or self._result.quantity
+        q = quantity or self._quantity
         if q not in _NODE_UNITS:
             raise ValueError(f'quantity is "disp", "vel" or "acc", not {q!r}')
         try:
             j = self.node_names.index(name)
         except ValueError:
             raise KeyError(f"track {self.name!r} has no node {name!r} (its nodes: {', '.join(self.node_names)})") from None
-        return self._result._sol.node(self._i, j, q)
+        return self._sol.node(self._i, j, q)
 
     @property
     def nodes(self) -> Dict[str, np.ndarray]:
@@ -142,15 +146,15 @@ class TrackResult:
 
     @property
     def floor_force(self) -> np.ndarray:
-        return self._result._sol.floor(self._i, "force")
+        return self._sol.floor(self._i, "force")
 
     @property
     def floor_velocity(self) -> np.ndarray:
-        return self._result._sol.floor(self._i, "velocity")
+        return self._sol.floor(self._i, "velocity")
 
     @property
     def floor_acceleration(self) -> np.ndarray:
-        return self._result._sol.floor(self._i, "acceleration")
+        return self._sol.floor(self._i, "acceleration")
 
     @property
     def bands(self) -> Dict[str, np.ndarray]:
@@ -158,7 +162,7 @@ class TrackResult:
         ``floor_velocity_db_re_5e8``, ``floor_force_db`` (re 1 N) and the RMS
         values ``floor_velocity_rms``, ``floor_force_rms``, ``floor_acceleration_rms``."""
         # A new dict on every call, made by the extension.
-        return self._result._sol.track_bands(self._i)
+        return self._sol.track_bands(self._i)
 
     def __repr__(self) -> str:
         return f"<tvl.TrackResult {self.name!r}: {len(self.node_names)} nodes, {len(self.frequencies)} frequencies>"
