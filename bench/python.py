@@ -9,7 +9,9 @@
    modulus with `with_values` (each a new checked model, solved), against
    the NumPy peer (numpy_chain.py, an independent program outside this
    repository) solving the same 1000 models in the same process; then the
-   time per variant of each step of the loop alone.
+   time per variant of each step of the loop alone, and the extension's
+   solve of a variant through its family's cache against the same model
+   loaded alone.
 
     TVL_PEER=DIR python bench/python.py [ROUNDS]    (default 3 rounds; best round reported)
 
@@ -122,6 +124,24 @@ def main() -> int:
     t_ext = per_variant(lambda s: one._checked.solve(False))
     t_solve = per_variant(lambda s: one.solve(spectra=False))
     t_read = per_variant(lambda s: solved.tracks["alt3"].bands["floor_velocity_db"])
+    # The family cache: the extension's solve of 1000 prepared variants
+    # through their family, against the same models each loaded alone (a
+    # family of one, solved once: no cache used).
+    variants = [model.with_values({"alt3.mat.s": float(s)})._checked for s in values]
+    alone = [tvl.loads(v.text, name="alt3.tvl")._checked for v in variants]
+    t_family = t_alone = float("inf")
+    for _ in range(rounds):
+        t = time.perf_counter()
+        for c in variants:
+            c.solve(False)
+        t_family = min(t_family, time.perf_counter() - t)
+        t = time.perf_counter()
+        for c in alone:
+            c.solve(False)
+        t_alone = min(t_alone, time.perf_counter() - t)
+        alone = [tvl.loads(v.text, name="alt3.tvl")._checked for v in variants]
+    print(f"the extension's solve of a variant: {t_family / VARIANTS * 1e6:.1f} us through its family, "
+          f"{t_alone / VARIANTS * 1e6:.1f} us loaded alone")
     print(f"per variant: with_values {t_with:.1f} us (without checking a text: {one._checked.revalued}), "
           f"solve {t_solve:.1f} us (of which the extension's solve {t_ext:.1f} us), "
           f"reading the band table {t_read:.1f} us; the peer {best_peer / VARIANTS * 1e6:.0f} us")
