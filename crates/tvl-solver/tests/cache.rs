@@ -55,10 +55,11 @@ fn model(track: Track) -> Model {
         comparisons: vec![],
         sweeps: vec![],
         transfers: vec![],
-        limit: None,
+        limits: vec![],
         excitations: vec![],
         costs: vec![],
         choices: vec![],
+        requirements: vec![],
     }
 }
 
