@@ -144,6 +144,11 @@ function checkLine(t, where) {
     }
   }
   for (const w of words) {
+    if (w.text === "<=" || w.text === ">=") {
+      // A `require` bound: an operator, not a key.
+      check(covered(t, w.start, w.start + 2, "keyword.operator.comparison"), `${where}: \`${w.text}\` is keyword.operator.comparison`);
+      continue;
+    }
     const eq = w.text.indexOf("=");
     if (eq > 0) {
       check(covered(t, w.start, w.start + eq, "variable.parameter"), `${where}: key \`${w.text.slice(0, eq)}\` is variable.parameter`);
