@@ -396,3 +396,29 @@ fn requirements_hold_for_the_continuous_answer() {
         assert!(d["requirements"].as_array().unwrap().iter().all(|r| r["pass"] == true), "{d}");
     }
 }
+
+/// A range against two receivers (one with a safety margin): the bisection
+/// meets both, and the answer names the receiver that binds.
+#[test]
+fn a_range_meets_every_receiver() {
+    let example =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/continuous.tvl")).unwrap();
+    let one = "limit 32dBA transfer=building";
+    assert!(example.contains(one));
+    let text =
+        example.replace(one, "limit bedroom 32dBA transfer=building margin=1dB\nlimit office 30dBA transfer=building");
+    let (code, j, _, err) = run(&["optimize", "--format", "json"], &text, "cont-receivers.tvl");
+    assert_eq!(code, 0, "{err}");
+    let c = &j["cheapest"];
+    let receivers = c["receivers"].as_array().unwrap();
+    assert_eq!(receivers.len(), 2);
+    assert!(receivers.iter().all(|r| r["pass"] == true), "{receivers:?}");
+    // The office's 30 dB(A) is below the bedroom's 32 − 1: it binds.
+    assert_eq!(c["receiver"], "office");
+    assert!(c["exceedance_db"].as_f64().unwrap() <= 0.0);
+    assert!(receivers[1]["total_dba"].as_f64().unwrap() <= 30.0);
+    // The bracket's other end fails: the answer is at the office's crossing.
+    let b = &j["continuous"][0]["answer"]["brackets"][0];
+    let (fails, meets) = (metres(b[0].as_str().unwrap()), metres(b[1].as_str().unwrap()));
+    assert!(meets - fails > 0.0 && meets - fails <= 1e-3 + 1e-9, "{b}");
+}
