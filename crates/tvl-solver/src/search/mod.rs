@@ -270,8 +270,6 @@ struct Condensed {
     g: Complex64,
     a: Complex64,
     b: Complex64,
-    /// On a rigid floor, the coupling between the floor's unknown and the rock row.
-    rock_off: Complex64,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -281,6 +279,31 @@ struct FloorData {
     cone: Option<ConeFloor>,
     /// The load on the rock node (a rigid floor's force adds it).
     rock_load: Complex64,
+}
+
+impl FloorData {
+    /// The floor quantities at `w` from the floor's unknown `u` (the rock
+    /// row's displacement; on a rigid floor the row above the rock, joined
+    /// to it by `rock_off`). `None` where they are not finite.
+    fn at(&self, u: Complex64, rock_off: Complex64, w: f64) -> Option<Floor> {
+        let f = match self.coupling {
+            Coupling::Rigid => {
+                let force = self.rock_load - rock_off * u;
+                let velocity = force / self.rock_impedance;
+                Floor { force, velocity, acceleration: I * w * velocity }
+            }
+            Coupling::Dashpot => {
+                let velocity = I * w * u;
+                Floor { force: self.rock_impedance * velocity, velocity, acceleration: I * w * velocity }
+            }
+            Coupling::Cone { .. } => {
+                let s = self.cone.map_or(ZERO, |c| c.at(w));
+                let velocity = I * w * u;
+                Floor { force: s * u, velocity, acceleration: I * w * velocity }
+            }
+        };
+        (f.force.re + f.force.im + f.velocity.re + f.velocity.im).is_finite().then_some(f)
+    }
 }
 
 /// The elimination state at one frequency after the rows above a segment.
@@ -503,7 +526,7 @@ fn stamp_segment(track: &Track, space: &Space, j: usize, omega: &[f64], hz: &[f6
     if !check.is_finite() {
         return Err(SolveError::Overflow { track: name(), frequency_hz: hz[0], source: track.components[c0].source });
     }
-    let bytes = (diag.len() + off.len() + loads.len() + condensed.as_ref().map_or(0, |c| 5 * c.len())) * 16 + 128;
+    let bytes = (diag.len() + off.len() + loads.len() + condensed.as_ref().map_or(0, |c| 4 * c.len())) * 16 + 128;
     Ok(SegValues { rows, diag, off, loads, floor, condensed, bytes })
 }
 
@@ -536,9 +559,8 @@ fn condense(
     for k in 0..f {
         let d = &diag[k * width..(k + 1) * width];
         let o = &off[k * rows..(k + 1) * rows];
-        let rock_off = if rigid { o[end - 1] } else { ZERO };
         if nb == 0 {
-            out.push(Condensed { z: d[0], g: loads[0], a: ZERO, b: Complex64::new(1.0, 0.0), rock_off });
+            out.push(Condensed { z: d[0], g: loads[0], a: ZERO, b: Complex64::new(1.0, 0.0) });
             continue;
         }
         xf.copy_from_slice(&loads[1..end]);
@@ -551,7 +573,6 @@ fn condense(
             g: loads[0] - o[0] * xf[0],
             a: xf[nb - 1],
             b: -(o[0] * xe[nb - 1]),
-            rock_off,
         };
         if !(c.z.re + c.z.im + c.g.re + c.g.im + c.a.re + c.a.im + c.b.re + c.b.im).is_finite() {
             return None;
@@ -566,7 +587,10 @@ fn condense(
 /// overflow.
 fn finish_condensed(from: &[State], seg: &SegValues, cond: &[Condensed], omega: &[f64], out: &mut [Floor]) -> bool {
     let Some(fl) = seg.floor else { return false };
-    for (((st, c), &w), o) in from.iter().zip(cond).zip(omega).zip(out.iter_mut()) {
+    let rows = seg.rows;
+    for (k, (((st, c), &w), o)) in from.iter().zip(cond).zip(omega).zip(out.iter_mut()).enumerate() {
+        // On a rigid floor, the coupling of the floor's unknown to the rock row.
+        let rock_off = if fl.coupling == Coupling::Rigid { seg.off[k * rows + rows - 2] } else { ZERO };
         let diag = st.carry + c.z;
         let u0 = if st.started {
             match tridiagonal::step(0, st.cur, (st.off, diag, ZERO, c.g)) {
@@ -578,25 +602,9 @@ fn finish_condensed(from: &[State], seg: &SegValues, cond: &[Condensed], omega: 
         } else {
             return false;
         };
-        let u = c.a + c.b * u0;
-        *o = match fl.coupling {
-            Coupling::Rigid => {
-                let force = fl.rock_load - c.rock_off * u;
-                let velocity = force / fl.rock_impedance;
-                Floor { force, velocity, acceleration: I * w * velocity }
-            }
-            Coupling::Dashpot => {
-                let velocity = I * w * u;
-                Floor { force: fl.rock_impedance * velocity, velocity, acceleration: I * w * velocity }
-            }
-            Coupling::Cone { .. } => {
-                let s = fl.cone.map_or(ZERO, |c| c.at(w));
-                let velocity = I * w * u;
-                Floor { force: s * u, velocity, acceleration: I * w * velocity }
-            }
-        };
-        if !(o.force.re + o.force.im + o.velocity.re + o.velocity.im).is_finite() {
-            return false;
+        match fl.at(c.a + c.b * u0, rock_off, w) {
+            Some(f) => *o = f,
+            None => return false,
         }
     }
     true
@@ -651,25 +659,9 @@ fn finish(states: &[State], seg: &SegValues, omega: &[f64], out: &mut [Floor]) -
         if st.cur.0 == ZERO {
             return false;
         }
-        let u = st.cur.2 * recip(st.cur.0);
-        *o = match fl.coupling {
-            Coupling::Rigid => {
-                let force = fl.rock_load - st.off * u;
-                let velocity = force / fl.rock_impedance;
-                Floor { force, velocity, acceleration: I * w * velocity }
-            }
-            Coupling::Dashpot => {
-                let velocity = I * w * u;
-                Floor { force: fl.rock_impedance * velocity, velocity, acceleration: I * w * velocity }
-            }
-            Coupling::Cone { .. } => {
-                let s = fl.cone.map_or(ZERO, |c| c.at(w));
-                let velocity = I * w * u;
-                Floor { force: s * u, velocity, acceleration: I * w * velocity }
-            }
-        };
-        if !(o.force.re + o.force.im + o.velocity.re + o.velocity.im).is_finite() {
-            return false;
+        match fl.at(st.cur.2 * recip(st.cur.0), st.off, w) {
+            Some(f) => *o = f,
+            None => return false,
         }
     }
     true
