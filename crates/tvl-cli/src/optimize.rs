@@ -176,6 +176,21 @@ pub struct Sensitivity {
     pub cost_range: Option<f64>,
 }
 
+impl Sensitivity {
+    /// The row of one choice over `values`, with the ranges of their levels
+    /// and costs.
+    fn of(track: &str, choice: &str, values: Vec<SensitivityValue>) -> Sensitivity {
+        let spread = |x: &mut dyn Iterator<Item = f64>| {
+            let (lo, hi) = x.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+            hi - lo
+        };
+        let level_range_db = spread(&mut values.iter().map(|v| v.total_dba));
+        let priced = values.iter().any(|v| v.cost_per_m.is_some());
+        let cost_range = priced.then(|| spread(&mut values.iter().filter_map(|v| v.cost_per_m)));
+        Sensitivity { track: track.to_string(), choice: choice.to_string(), values, level_range_db, cost_range }
+    }
+}
+
 #[derive(Debug, Clone, Serialize)]
 pub struct SensitivityValue {
     pub value: String,
@@ -1483,20 +1498,7 @@ fn sensitivity(src: &Source, model: &Model, prepared: &[Prepared], r: &Rec) -> R
                 optimum: v == at[j],
             });
         }
-        let levels = values.iter().map(|v| v.total_dba);
-        let level_range_db = levels.clone().fold(f64::NEG_INFINITY, f64::max) - levels.fold(f64::INFINITY, f64::min);
-        let costs: Vec<f64> = values.iter().filter_map(|v| v.cost_per_m).collect();
-        let cost_range = (!costs.is_empty()).then(|| {
-            costs.iter().copied().fold(f64::NEG_INFINITY, f64::max)
-                - costs.iter().copied().fold(f64::INFINITY, f64::min)
-        });
-        out.push(Sensitivity {
-            track: model.tracks[p.ti].name.clone(),
-            choice: c.parameter.clone(),
-            values,
-            level_range_db,
-            cost_range,
-        });
+        out.push(Sensitivity::of(&model.tracks[p.ti].name, &c.parameter, values));
     }
     Ok(out)
 }

@@ -424,17 +424,7 @@ pub(super) fn search(
             // Moves (several ranges only: one range's best is the grid's best already).
             if n > 1 {
                 loop {
-                    let mut asks = Vec::new();
-                    for s in &states {
-                        if let Some(b) = &s.best {
-                            for x in neighbours(&grids[q], b[q]) {
-                                let mut t = b.clone();
-                                t[q] = x;
-                                asks.push((s.idx.clone(), t));
-                            }
-                        }
-                    }
-                    trials.points(&asks)?;
+                    trials.points(&neighbour_asks(&states, &grids[q], q))?;
                     let mut moved = false;
                     for s in &mut states {
                         let Some(b) = s.best.clone() else { continue };
@@ -457,17 +447,7 @@ pub(super) fn search(
             }
             // Brackets: a failing neighbour cheaper than the best.
             let mut open: Vec<(usize, f64, f64)> = Vec::new(); // (state, failing x, passing x)
-            let mut asks = Vec::new();
-            for s in &states {
-                if let Some(b) = &s.best {
-                    for x in neighbours(&grids[q], b[q]) {
-                        let mut t = b.clone();
-                        t[q] = x;
-                        asks.push((s.idx.clone(), t));
-                    }
-                }
-            }
-            trials.points(&asks)?;
+            trials.points(&neighbour_asks(&states, &grids[q], q))?;
             for (si, s) in states.iter().enumerate() {
                 let Some(b) = &s.best else { continue };
                 let here = trials.get(&s.idx, b);
@@ -693,6 +673,21 @@ pub(super) fn search(
     Ok((prepared, sink, report))
 }
 
+/// The trials of moving each design's best point to its grid neighbours along range `q`.
+fn neighbour_asks(states: &[State], grid: &[f64], q: usize) -> Vec<(Vec<usize>, Vec<f64>)> {
+    let mut asks = Vec::new();
+    for s in states {
+        if let Some(b) = &s.best {
+            for x in neighbours(grid, b[q]) {
+                let mut t = b.clone();
+                t[q] = x;
+                asks.push((s.idx.clone(), t));
+            }
+        }
+    }
+    asks
+}
+
 /// The grid values next to `x` (below and above; `x` itself excluded).
 fn neighbours(grid: &[f64], x: f64) -> Vec<f64> {
     let mut v = Vec::new();
@@ -808,20 +803,7 @@ pub(super) fn sensitivity(
                 }
             })
             .collect();
-        let levels = values.iter().map(|v| v.total_dba);
-        let level_range_db = levels.clone().fold(f64::NEG_INFINITY, f64::max) - levels.fold(f64::INFINITY, f64::min);
-        let costs: Vec<f64> = values.iter().filter_map(|v| v.cost_per_m).collect();
-        let cost_range = (!costs.is_empty()).then(|| {
-            costs.iter().copied().fold(f64::NEG_INFINITY, f64::max)
-                - costs.iter().copied().fold(f64::INFINITY, f64::min)
-        });
-        out.push(Sensitivity {
-            track: model.tracks[p.ti].name.clone(),
-            choice: ch.parameter.clone(),
-            values,
-            level_range_db,
-            cost_range,
-        });
+        out.push(Sensitivity::of(&model.tracks[p.ti].name, &ch.parameter, values));
     }
     Ok(out)
 }
