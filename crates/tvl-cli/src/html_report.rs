@@ -13,7 +13,7 @@ use crate::figure::frequency::render_sized;
 use crate::figure::style;
 use crate::plot::{self, Il, Show, SweepView};
 use crate::report::html::{self, PageFigure, Section};
-use crate::report::Solved;
+use crate::report::Assessed;
 use crate::{optimize, output, solve_error, sweeps};
 use tvl_parser::syntax::{Item, Stmt, StmtKind};
 
@@ -59,8 +59,6 @@ pub fn run(args: &ReportArgs, env: &crate::Env) -> u8 {
             return 1;
         }
     };
-    let limits = tvl_solver::levels::assess_model(model, &solution);
-    let excited = tvl_solver::levels::excited_model(model, &solution);
     let requirements = match crate::requirements::of_model(model) {
         Ok(r) => r,
         Err(e) => {
@@ -68,16 +66,8 @@ pub fn run(args: &ReportArgs, env: &crate::Env) -> u8 {
             return 1;
         }
     };
-    let solved = Solved {
-        name: &src.name,
-        model,
-        tree: &src.checked.tree,
-        solution: &solution,
-        sweeps: &sweeps,
-        limits: &limits,
-        excited: &excited,
-        requirements: &requirements,
-    };
+    let assessed = Assessed::new(model, &solution, requirements);
+    let solved = assessed.solved(&src.name, model, &src.checked.tree, &solution, &sweeps);
     let file = Path::new(&src.name).file_name().map_or(src.name.clone(), |n| n.to_string_lossy().into_owned());
 
     // Every figure `tvl plot` draws of the file.

@@ -10,7 +10,7 @@ use clap::{Args, ValueEnum};
 use crate::files::Source;
 use crate::number;
 pub use crate::report::csv::Quantity;
-use crate::report::{self, Solved};
+use crate::report::{self, Assessed};
 use crate::{output, solve_error, sweeps};
 
 #[derive(Args, Debug)]
@@ -179,8 +179,6 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
         eprintln!("{}: warnings and --deny-warnings: nothing written", src.name);
         return 1;
     }
-    let limits = tvl_solver::levels::assess_model(model, &solution);
-    let excited = tvl_solver::levels::excited_model(model, &solution);
     let requirements = match crate::requirements::of_model(model) {
         Ok(r) => r,
         Err(e) => {
@@ -188,16 +186,9 @@ pub fn run(args: &SolveArgs, env: &crate::Env) -> u8 {
             return 1;
         }
     };
-    let solved = Solved {
-        name: &src.name,
-        model,
-        tree: &src.checked.tree,
-        solution: &solution,
-        sweeps: &sweeps,
-        limits: &limits,
-        excited: &excited,
-        requirements: &requirements,
-    };
+    let assessed = Assessed::new(model, &solution, requirements);
+    let solved = assessed.solved(&src.name, model, &src.checked.tree, &solution, &sweeps);
+    let (limits, requirements) = (&assessed.limits, &assessed.requirements);
     let what = report::rows::SolveRows { quantity: args.quantity, bands_only: args.bands };
     let result = match args.format {
         Format::Xlsx => {
@@ -307,24 +298,14 @@ pub fn json(
     solution: &tvl_solver::ModelSolution,
     sweeps: &[tvl_solver::SweepSolution],
 ) -> String {
-    let limits = tvl_solver::levels::assess_model(model, solution);
-    let excited = tvl_solver::levels::excited_model(model, solution);
     // The JSON does not read the syntax tree (only the table and CSV name a
     // sweep's units as written).
     let tree = tvl_parser::syntax::SyntaxTree::default();
     // A requirement that cannot be evaluated is left out here (`tvl solve`
     // reports it as an error).
     let requirements = crate::requirements::of_model(model).unwrap_or_default();
-    let solved = Solved {
-        name: "",
-        model,
-        tree: &tree,
-        solution,
-        sweeps,
-        limits: &limits,
-        excited: &excited,
-        requirements: &requirements,
-    };
+    let assessed = Assessed::new(model, solution, requirements);
+    let solved = assessed.solved("", model, &tree, solution, sweeps);
     let mut out = Vec::new();
     report::json::solve(&mut out, &solved).expect("writing to memory does not fail");
     String::from_utf8(out).expect("serde_json writes UTF-8")

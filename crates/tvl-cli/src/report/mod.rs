@@ -39,6 +39,52 @@ pub struct Solved<'a> {
     pub requirements: &'a [(usize, Vec<crate::requirements::Met>)],
 }
 
+/// What is assessed of a solved file beside its solution — each receiver's
+/// limit, the excited tracks and the requirements — owned, for a [`Solved`]
+/// to borrow.
+pub struct Assessed {
+    pub limits: Vec<LimitReport>,
+    pub excited: Vec<Excited>,
+    pub requirements: Vec<(usize, Vec<crate::requirements::Met>)>,
+}
+
+impl Assessed {
+    /// The limits and excitations of `model` assessed on `solution`, with the
+    /// requirements the caller evaluated (it decides what an error there means).
+    pub fn new(
+        model: &Model,
+        solution: &ModelSolution,
+        requirements: Vec<(usize, Vec<crate::requirements::Met>)>,
+    ) -> Assessed {
+        Assessed {
+            limits: tvl_solver::levels::assess_model(model, solution),
+            excited: tvl_solver::levels::excited_model(model, solution),
+            requirements,
+        }
+    }
+
+    /// The file as the writers read it.
+    pub fn solved<'a>(
+        &'a self,
+        name: &'a str,
+        model: &'a Model,
+        tree: &'a SyntaxTree,
+        solution: &'a ModelSolution,
+        sweeps: &'a [SweepSolution],
+    ) -> Solved<'a> {
+        Solved {
+            name,
+            model,
+            tree,
+            solution,
+            sweeps,
+            limits: &self.limits,
+            excited: &self.excited,
+            requirements: &self.requirements,
+        }
+    }
+}
+
 impl Solved<'_> {
     /// The name of the `i`-th track.
     pub fn track(&self, i: usize) -> &str {
