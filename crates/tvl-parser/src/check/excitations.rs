@@ -51,19 +51,7 @@ pub(super) fn lower_levels(
             let mark = cx.diags.len();
             let n = band_of(&bv.band, "band centre", cx);
             let level = level_of(&bv.value, &["dB"], "a transfer", "20Hz=-40dB", cx);
-            let dup = n.and_then(|n| bands.iter().find(|(b, ..)| *b == n)).map(|b| b.2);
-            if let (Some(n), Some(first)) = (n, dup) {
-                cx.push(
-                    Diagnostic::new(
-                        Code::DuplicateParam,
-                        bv.span,
-                        format!("the {} Hz band is given twice", short(Bands::nominal(n))),
-                    )
-                    .with_label("again here")
-                    .with_related(first, "first given here")
-                    .with_help("give each band once"),
-                );
-            }
+            let dup = duplicate_band(n, &bands, bv.span, cx);
             from_file(cx, mark, at, bv.span, &mut pending);
             if dup.is_some() {
                 ok = false;
@@ -166,19 +154,7 @@ pub(super) fn lower_levels(
             let mark = cx.diags.len();
             let n = band_of(&bv.band, "band centre", cx);
             let value = band_limit_of(&bv.value, cx);
-            let dup = n.and_then(|n| bands.iter().find(|(b, ..)| *b == n)).map(|b| b.2);
-            if let (Some(n), Some(first)) = (n, dup) {
-                cx.push(
-                    Diagnostic::new(
-                        Code::DuplicateParam,
-                        bv.span,
-                        format!("the {} Hz band is given twice", short(Bands::nominal(n))),
-                    )
-                    .with_label("again here")
-                    .with_related(first, "first given here")
-                    .with_help("give each band once"),
-                );
-            }
+            let dup = duplicate_band(n, &bands, bv.span, cx);
             from_file(cx, mark, at, bv.span, &mut pending);
             match (n, value, dup) {
                 (Some(n), Some(v), None) => bands.push((n, v, bv.span)),
@@ -549,19 +525,7 @@ pub(super) fn lower_excitations(
                     level_of(&bv.value, &["dB"], "the roughness (dB re 1 µm)", "20Hz=10dB", cx)
                         .map(|l| 1e-6 * 10f64.powf(l / 20.0))
                 };
-                let dup = n.and_then(|n| bands.iter().find(|(b, ..)| *b == n)).map(|b| b.2);
-                if let (Some(n), Some(f)) = (n, dup) {
-                    cx.push(
-                        Diagnostic::new(
-                            Code::DuplicateParam,
-                            bv.span,
-                            format!("the {} Hz band is given twice", short(Bands::nominal(n))),
-                        )
-                        .with_label("again here")
-                        .with_related(f, "first given here")
-                        .with_help("give each band once"),
-                    );
-                }
+                let dup = duplicate_band(n, &bands, bv.span, cx);
                 from_file(cx, mark, at, bv.span, &mut pending);
                 let (Some(n), Some(value), None) = (n, value, dup) else {
                     ok = false;
@@ -675,4 +639,19 @@ fn force_of(q: &Quantity, cx: &mut Cx) -> Option<f64> {
             .with_help("give the RMS force in the band, e.g. `20Hz=1.2kN`"),
     );
     None
+}
+
+/// The span of an earlier value of band `n` among `bands` (band, value, span),
+/// reported at `span` as a duplicate (`tvl::duplicate_param`); `None` when the
+/// band is new (or not known).
+fn duplicate_band<T>(n: Option<i32>, bands: &[(i32, T, Span)], span: Span, cx: &mut Cx) -> Option<Span> {
+    let n = n?;
+    let first = bands.iter().find(|(b, ..)| *b == n)?.2;
+    cx.push(
+        Diagnostic::new(Code::DuplicateParam, span, format!("the {} Hz band is given twice", short(Bands::nominal(n))))
+            .with_label("again here")
+            .with_related(first, "first given here")
+            .with_help("give each band once"),
+    );
+    Some(first)
 }
